@@ -21,6 +21,23 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
   io.atol = opt.atol;
   io.max_steps = opt.max_steps;
   io.max_step = problem.max_step();
+  // Bound projection: BDF can overshoot [0, 1] by up to the local error tolerance, and CVODE's
+  // WRMS error norm lets a single cell take ~sqrt(N) times rtol. Projecting inside CVODE (rather
+  // than repairing and restarting) keeps the order and step size of the method.
+  const SparsityPattern stencil = sys.jacobian_pattern();
+  std::vector<double> work(sys.size());
+  io.projection = [&](double, double* y, double* corr) {
+    work.assign(y, y + sys.size());
+    const RepairReport rep = repair_bounds(work, sys.mass_weights(), stencil);
+    if (rep.cells == 0) return false;
+    for (std::size_t i = 0; i < work.size(); ++i) {
+      corr[i] = work[i] - y[i];
+      y[i] = work[i];
+    }
+    ++r.bound_repairs;
+    r.max_bound_violation = std::max(r.max_bound_violation, rep.max_violation);
+    return true;
+  };
   const auto c0 = problem.initial_state();
   CvodeIntegrator cv(sys, c0, 0.0, io);
   const double lambda = problem.relaxation_rate();
@@ -43,8 +60,6 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
   observe(0.0, c0.data(), INFINITY);
 
   double stop_at = horizon, first_residual = -1.0, progress = 0.0;
-  const SparsityPattern stencil = sys.jacobian_pattern();
-  std::vector<double> work(sys.size());
   while (cv.time() < stop_at) {
     // One-step mode: CVODE's own max-steps limit counts per call, so the budget is enforced here.
     if (static_cast<long>(r.t.size()) > opt.max_steps) {
@@ -54,13 +69,6 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
       throw NumericalError(os.str());
     }
     const double t = cv.step(stop_at);
-    work.assign(cv.state(), cv.state() + sys.size());
-    const RepairReport rep = repair_bounds(work, sys.mass_weights(), stencil);
-    if (rep.cells > 0) {
-      cv.reset_state(work.data());
-      ++r.bound_repairs;
-      r.max_bound_violation = std::max(r.max_bound_violation, rep.max_violation);
-    }
     const auto dcdt = cv.derivative();
     double res = 0.0;
     for (double d : dcdt) res = std::max(res, std::abs(d));

@@ -25,7 +25,7 @@ struct ContinuumResult {
   double IS_steady = 0.0, IS_steady_normalized = 0.0, IS_final = 0.0;
   double mass_error = 0.0;  // worst relative mass error over all steps
   double c_min = 1.0, c_max = 0.0;  // over all steps
-  long bound_repairs = 0;            // steps after which bound_repair.hpp restored 0 <= c <= 1
+  long bound_repairs = 0;            // corrector solutions projected back into 0 <= c <= 1 (bound_repair.hpp)
   double max_bound_violation = 0.0;  // largest BDF overshoot repaired
   SolverStats stats;
   double wall_s = 0.0;

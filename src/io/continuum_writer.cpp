@@ -16,6 +16,7 @@ nlohmann::json solver_stats_json(const SolverStats& s) {
           {"nonlinear_conv_fails", s.nonlinear_conv_fails},
           {"error_test_fails", s.error_test_fails},
           {"restarts", s.restarts},
+          {"projections", s.projections},
           {"last_step_s", s.last_step},
           {"method", s.method}};
 }
@@ -93,6 +94,7 @@ void write_continuum_h5(const std::string& path, const LoadedCase& L, const Cont
   f.attr("/solver", "nonlinear_conv_fails", r.stats.nonlinear_conv_fails);
   f.attr("/solver", "error_test_fails", r.stats.error_test_fails);
   f.attr("/solver", "restarts", r.stats.restarts);
+  f.attr("/solver", "projections", r.stats.projections);
   f.attr("/solver", "method", r.stats.method);
   f.write("/series/t", r.t, "s", "time of each accepted CVODE step");
   f.write("/series/IS", r.IS, "-", "intensity of segregation on the output boxes (Eq. 3-20)");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cvode/cvode.h>
+#include <cvode/cvode_proj.h>
 #include <nvector/nvector_serial.h>
 #include <sstream>
 #include <sundials/sundials_context.h>
@@ -18,7 +19,7 @@ std::string SolverStats::summary() const {
   os << "steps " << steps << ", rhs evals " << rhs_evals << " (+" << rhs_evals_jacobian
      << " for the Jacobian), Jacobian evals " << jac_evals << ", linear setups " << linear_setups
      << ", Newton iters " << nonlinear_iters << ", Newton conv fails " << nonlinear_conv_fails
-     << ", error-test fails " << error_test_fails << ", restarts " << restarts << ", last step " << last_step << " s";
+     << ", error-test fails " << error_test_fails << ", restarts " << restarts << ", projections " << projections << ", last step " << last_step << " s";
   return os.str();
 }
 
@@ -52,6 +53,8 @@ struct CvodeIntegrator::Impl {
   std::unique_ptr<ColouredJacobian> jac;
   std::vector<double> f0;
   long rhs_jac = 0;
+  std::function<bool(double, double*, double*)> projection;
+  long projections_applied = 0;
   std::exception_ptr saved;   // exception thrown inside a callback
   std::string last_cvode_message;
 
@@ -79,6 +82,18 @@ struct CvodeIntegrator::Impl {
       for (std::size_t k = 0; k < p.nnz(); ++k) rowval[k] = p.row_idx[k];
       self->jac->evaluate(*self->sys, t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy), SUNSparseMatrix_Data(J));
       self->rhs_jac += self->jac->colours();
+      return 0;
+    } catch (...) {
+      self->saved = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int proj_cb(realtype t, N_Vector y, N_Vector corr, realtype, N_Vector, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    try {
+      N_VConst(0.0, corr);
+      if (self->projection(t, N_VGetArrayPointer(y), N_VGetArrayPointer(corr))) ++self->projections_applied;
       return 0;
     } catch (...) {
       self->saved = std::current_exception();
@@ -121,6 +136,11 @@ CvodeIntegrator::CvodeIntegrator(FvSystem& sys, const std::vector<double>& c0, d
   check(CVodeSetJacFn(mem, &Impl::jac_cb), "CVodeSetJacFn");
   check(CVodeSetMaxNumSteps(mem, opt.max_steps), "CVodeSetMaxNumSteps");
   if (opt.max_step > 0) check(CVodeSetMaxStep(mem, opt.max_step), "CVodeSetMaxStep");
+  if (opt.projection) {
+    m.projection = opt.projection;
+    check(CVodeSetProjFn(mem, &Impl::proj_cb), "CVodeSetProjFn");
+    check(CVodeSetProjErrEst(mem, SUNFALSE), "CVodeSetProjErrEst");  // error test on the unprojected step
+  }
   if (opt.nonnegative) {
     m.constraints.reset(N_VNew_Serial(n, ctx));
     N_VConst(1.0, m.constraints.get());  // 1.0 means c_i >= 0
@@ -199,6 +219,7 @@ SolverStats CvodeIntegrator::stats() const {
   s.nonlinear_conv_fails += b.nonlinear_conv_fails;
   s.error_test_fails += b.error_test_fails;
   s.restarts = restarts_;
+  s.projections = m.projections_applied;
   s.method = "CVODE BDF (variable order 1-5) + Newton + KLU, coloured FD Jacobian (" +
              std::to_string(m.jac->colours()) + " colours, " + std::to_string(m.jac->pattern().nnz()) + " nonzeros)";
   return s;

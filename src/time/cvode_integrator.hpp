@@ -3,6 +3,7 @@
 // flag, and the wrapper rethrows after CVODE returns (the Cantera habit).
 #pragma once
 #include <exception>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,10 @@ struct IntegratorOptions {
   // CVODE inequality constraint c >= 0. Off by default: CVODE enforces it by rescaling the Newton
   // correction, which breaks conservation (measured: mass error 3e-10 instead of 4e-16).
   bool nonnegative = false;
+  // Projection after every converged corrector (CVodeSetProjFn): may change y in place and must
+  // then write the change into corr. CVODE folds corr into its history, so a projected step keeps
+  // the method's order and step size instead of restarting. Returns true if it changed y.
+  std::function<bool(double t, double* y, double* corr)> projection;
 };
 
 class CvodeIntegrator {

@@ -14,6 +14,7 @@ struct SolverStats {
   long nonlinear_conv_fails = 0;
   long error_test_fails = 0;
   long restarts = 0;        // CVODE re-initialisations (after a bound repair)
+  long projections = 0;    // steps whose solution was projected (e.g. back into 0 <= c <= 1)
   double last_step = 0.0;  // s
   std::string method;      // e.g. "CVODE BDF + KLU, coloured FD Jacobian (5 colours)"
   std::string summary() const;  // one human-readable line
