@@ -46,6 +46,11 @@ Schema continuum_schema(const std::string& geometry, const std::string& closure,
   s.add(real_key("numerics.t_max", "s", 0.0, 0.0, 1e12, "give up the steady search at this time (0: 1e4 relaxation times)"));
   s.add(real_key("numerics.steady_tol", "-", 1e-6, 1e-14, 1e-1, "steady when max|dc/dt| / lambda < steady_tol (lambda: slowest relaxation rate)", true));
   s.add(int_key("numerics.max_steps", 500000, 10, 100000000, "maximum CVODE steps"));
+  s.add(string_key("numerics.steady_solver", std::string("newton"), {"newton", "time"},
+                   "how a steady state is found when t_end = 0: newton (CVODE warm-up, then a KINSOL Newton solve of the "
+                   "steady equations; falls back to time integration if Newton fails) or time (CVODE until the steady test holds)"));
+  s.add(real_key("numerics.warmup", "s", 0.0, 0.0, 1e9,
+                 "CVODE time before the Newton solve (0: the geometry's default, 2 relaxation times; tumbler: 2 revolutions)"));
   s.add_table_doc("initial", "Initial state.");
   s.add(string_key("initial.state", std::string("mixed"), {"mixed", "segregated", "inverted"},
                    "mixed: c = c0 everywhere; segregated: species 1 on top; inverted: species 1 at the bottom"));
@@ -83,6 +88,8 @@ std::unique_ptr<LoadedCase> load_continuum_case(RawCase raw, const std::vector<O
   L.numerics.t_max = c.real("numerics.t_max");
   L.numerics.steady_tol = c.real("numerics.steady_tol");
   L.numerics.max_steps = c.integer("numerics.max_steps");
+  L.numerics.steady_solver = c.str("numerics.steady_solver");
+  L.numerics.warmup = c.real("numerics.warmup");
   ProblemInputs in;
   in.c = &L.resolved;
   in.mixture = &L.mixture;

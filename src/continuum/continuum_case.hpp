@@ -21,6 +21,8 @@ struct NumericsOptions {
   double t_max = 0.0;       // s; steady search gives up here
   double steady_tol = 1e-6; // max|dc/dt| / lambda below which the state counts as steady
   long max_steps = 500000;
+  std::string steady_solver = "newton";  // "newton" (KINSOL after a CVODE warm-up) or "time"
+  double warmup = 0.0;                   // s; 0: the problem's newton_warmup()
 };
 
 struct LoadedCase {

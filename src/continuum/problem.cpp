@@ -11,6 +11,11 @@ std::pair<double, double> ContinuumProblem::bounds(const double* c) {
   return {*lo, *hi};
 }
 
+std::size_t ContinuumProblem::conserved_row() {
+  const auto& w = system().mass_weights();
+  return static_cast<std::size_t>(std::max_element(w.begin(), w.end()) - w.begin());
+}
+
 double ContinuumProblem::mass_error(const double* c) {
   const auto& w = system().mass_weights();
   long double m = 0.0L;  // extended accumulation so the check measures the scheme, not the sum

@@ -27,6 +27,22 @@ class ContinuumProblem {
   virtual std::pair<double, double> bounds(const double* c);
   // Relative error of total species mass against the initial state.
   virtual double mass_error(const double* c);
+  // Steady problem for a Newton solve: G(c) = 0 exactly at the steady states of rhs. A system
+  // with memory (the tumbler's delayed bed) replaces the delay by its steady limit. nullptr when
+  // no steady state exists; steady_unavailable() then says why.
+  virtual FvSystem* steady_system() { return &system(); }
+  virtual std::string steady_unavailable() const { return {}; }
+  // A row of G implied by the others through conservation (sum_i w_i G_i = 0); the Newton solve
+  // replaces it by the mass constraint. Default: the cell with the largest weight.
+  virtual std::size_t conserved_row();
+  // Box concentrations when the state c has been held for all time (steady bed).
+  virtual std::vector<double> steady_box_concentrations(const double* c) const { return box_concentrations(0.0, c); }
+  // From now on, observe c at time t as a state held for all time (for the writers).
+  virtual void adopt_steady_state(double /*t*/, const double* /*c*/) {}
+  // CVODE warm-up before the Newton solve, s: long enough for the transient to have the shape of
+  // the steady state, so that Newton starts inside its basin.
+  virtual double newton_warmup() const { return 2.0 / relaxation_rate(); }
+  double initial_mass() const { return static_cast<double>(initial_mass_); }
   virtual void write_fields(Hdf5File& out, double t, const double* c) const = 0;
   // PNG pictures for a person to look at, next to the HDF5 output (may be none).
   virtual void write_pictures(const std::string& /*stem*/, double /*t*/, const double* /*c*/) const {}

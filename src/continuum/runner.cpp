@@ -1,5 +1,6 @@
 #include "continuum/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -9,8 +10,36 @@
 #include "continuum/bound_repair.hpp"
 #include "io/progress.hpp"
 #include "time/cvode_integrator.hpp"
+#include "time/kinsol_steady.hpp"
 
 namespace segflow {
+
+namespace {
+
+// Newton is accepted only if its root is a physical state: within [0, 1] up to the accuracy of
+// the solve (the exact discrete root is bounded; an approximate one is off by ~ the scaled residual).
+constexpr double kNewtonBoundFactor = 10.0;
+// IS counts as settled when within this fraction of its steady value.
+constexpr double kSettleFraction = 0.01;
+// How many warm-up lengths of time integration may be spent to find when IS settles.
+constexpr int kSettleBudget = 10;
+
+// First time after which IS(t) stays within kSettleFraction of IS_steady (over the recorded series);
+// negative if the last sample is still outside.
+double settling_time(const std::vector<double>& t, const std::vector<double>& IS, double IS_steady) {
+  const double band = kSettleFraction * std::abs(IS_steady);
+  double t_in = -1.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (std::abs(IS[k] - IS_steady) <= band) {
+      if (t_in < 0.0) t_in = t[k];
+    } else {
+      t_in = -1.0;
+    }
+  }
+  return t_in;
+}
+
+}  // namespace
 
 ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& opt, bool progress_bar) {
   const auto start = std::chrono::steady_clock::now();
@@ -59,48 +88,118 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
   };
   observe(0.0, c0.data(), INFINITY);
 
-  double stop_at = horizon, first_residual = -1.0, progress = 0.0;
-  while (cv.time() < stop_at) {
-    // One-step mode: CVODE's own max-steps limit counts per call, so the budget is enforced here.
-    if (static_cast<long>(r.t.size()) > opt.max_steps) {
-      std::ostringstream os;
-      os << "CVODE took numerics.max_steps = " << opt.max_steps << " steps and reached only t = " << cv.time()
-         << " s of " << stop_at << " s (CV_TOO_MUCH_WORK); " << cv.stats().summary();
-      throw NumericalError(os.str());
+  // Steps CVODE to stop_at; with `steady_test`, stops early at twice the time the steady test first held.
+  double first_residual = -1.0, progress = 0.0;
+  auto integrate = [&](double stop_at, bool steady_test, double progress_lo, double progress_hi) {
+    while (cv.time() < stop_at) {
+      // One-step mode: CVODE's own max-steps limit counts per call, so the budget is enforced here.
+      if (static_cast<long>(r.t.size()) > opt.max_steps) {
+        std::ostringstream os;
+        os << "CVODE took numerics.max_steps = " << opt.max_steps << " steps and reached only t = " << cv.time()
+           << " s of " << stop_at << " s (CV_TOO_MUCH_WORK); " << cv.stats().summary();
+        throw NumericalError(os.str());
+      }
+      const double t = cv.step(stop_at);
+      const auto dcdt = cv.derivative();
+      double res = 0.0;
+      for (double d : dcdt) res = std::max(res, std::abs(d));
+      res /= lambda;
+      observe(t, cv.state(), res);
+      if (first_residual < 0) first_residual = std::max(res, opt.steady_tol * 10);
+      if (steady_test && !r.steady_reached && res < opt.steady_tol) {
+        r.steady_reached = true;
+        r.t_steady = t;
+        stop_at = std::min(stop_at, 2.0 * t);
+      }
+      if (!steady_test || r.steady_reached)
+        progress = progress_lo + (progress_hi - progress_lo) * (r.steady_reached ? 0.5 + 0.5 * t / stop_at : t / stop_at);
+      else if (res > 0)
+        progress = std::max(progress, progress_lo + (progress_hi - progress_lo) * 0.5 * std::log(first_residual / res) /
+                                                        std::log(first_residual / opt.steady_tol));
+      std::ostringstream detail;
+      detail << "t = " << t << " s, IS = " << r.IS.back();
+      bar.update(progress, detail.str());
     }
-    const double t = cv.step(stop_at);
-    const auto dcdt = cv.derivative();
-    double res = 0.0;
-    for (double d : dcdt) res = std::max(res, std::abs(d));
-    res /= lambda;
-    observe(t, cv.state(), res);
-    if (first_residual < 0) first_residual = std::max(res, opt.steady_tol * 10);
-    if (!r.steady_reached && res < opt.steady_tol) {
-      r.steady_reached = true;
-      r.t_steady = t;
-      if (!to_t_end) stop_at = std::min(horizon, 2.0 * t);
-    }
-    if (to_t_end || r.steady_reached)
-      progress = to_t_end ? t / opt.t_end : 0.5 + 0.5 * t / stop_at;
-    else if (res > 0)
-      progress = std::max(progress, 0.5 * std::log(first_residual / res) / std::log(first_residual / opt.steady_tol));
-    std::ostringstream detail;
-    detail << "t = " << t << " s, IS = " << r.IS.back();
-    bar.update(progress, detail.str());
-  }
-  bar.finish();
-  r.t_final = cv.time();
-  r.c_final.assign(cv.state(), cv.state() + sys.size());
-  r.stats = cv.stats();
-  r.plateau = detect_plateau(r.t, r.IS);
-  r.plateau_normalized = detect_plateau(r.t, r.IS_normalized);
-  r.IS_final = r.IS.back();
-  r.IS_steady = r.plateau.found ? r.plateau.mean : r.IS_final;
-  r.IS_steady_normalized = r.plateau_normalized.found ? r.plateau_normalized.mean : r.IS_normalized.back();
+  };
+
+  auto finish_from_series = [&] {
+    r.t_final = cv.time();
+    r.c_final.assign(cv.state(), cv.state() + sys.size());
+    r.plateau = detect_plateau(r.t, r.IS);
+    r.plateau_normalized = detect_plateau(r.t, r.IS_normalized);
+    r.IS_final = r.IS.back();
+    r.IS_steady = r.plateau.found ? r.plateau.mean : r.IS_final;
+    r.IS_steady_normalized = r.plateau_normalized.found ? r.plateau_normalized.mean : r.IS_normalized.back();
+  };
+
+  bool done = false;
   if (to_t_end) {
+    integrate(opt.t_end, false, 0.0, 1.0);
+    finish_from_series();
     r.path = "CVODE time integration to t_end";
-  } else {
-    r.path = "CVODE time integration to steady state";
+    done = true;
+  } else if (opt.steady_solver == "newton") {
+    FvSystem* steady = problem.steady_system();
+    if (!steady) {
+      r.warnings.push_back("no Newton steady solve: " + problem.steady_unavailable() + "; used time integration");
+    } else {
+      const double t_warm = std::min(horizon, opt.warmup > 0.0 ? opt.warmup : problem.newton_warmup());
+      integrate(t_warm, false, 0.0, 0.9);
+      std::vector<double> c(cv.state(), cv.state() + sys.size());
+      SteadyOptions so;
+      so.ftol = 0.1 * opt.steady_tol;  // same measure as the time path's test, max|G|/lambda
+      r.newton = solve_steady(*steady, sys.mass_weights(), problem.initial_mass(), problem.conserved_row(), lambda, c, so);
+      if (r.newton.converged) {
+        const auto [lo, hi] = problem.bounds(c.data());
+        const double tol = std::max(1e-12, kNewtonBoundFactor * so.ftol);
+        if (lo < -tol || hi > 1.0 + tol) {
+          r.newton.converged = false;
+          std::ostringstream os;
+          os << "root outside 0 <= c <= 1 (c in [" << lo << ", " << hi << "])";
+          r.newton.message = os.str();
+        } else {
+          repair_bounds(c, sys.mass_weights(), stencil);  // below the solve's accuracy; conservative
+        }
+      }
+      if (r.newton.converged) {
+        const Intensity I = intensity_of_segregation(problem.steady_box_concentrations(c.data()));
+        r.IS_steady = r.IS_final = I.IS;
+        r.IS_steady_normalized = I.normalized;
+        r.steady_reached = true;
+        // Time to steady state: keep integrating (up to kSettleBudget warm-ups) until IS(t) is within 1 %.
+        r.t_steady = settling_time(r.t, r.IS, I.IS);
+        for (int chunk = 1; r.t_steady < 0.0 && chunk < kSettleBudget && cv.time() < horizon; ++chunk) {
+          integrate(std::min(horizon, cv.time() + t_warm), false, 0.9, 0.9);
+          r.t_steady = settling_time(r.t, r.IS, I.IS);
+        }
+        if (r.t_steady < 0.0) {
+          std::ostringstream w;
+          w << "IS(t) was not within 1 % of the steady IS by t = " << cv.time()
+            << " s of time integration; the steady IS is exact, the time to reach it is unknown";
+          r.warnings.push_back(w.str());
+        }
+        r.t_final = cv.time();
+        r.c_final = c;
+        r.mass_error = std::max(r.mass_error, problem.mass_error(c.data()));
+        r.c_min = std::min(r.c_min, *std::min_element(c.begin(), c.end()));
+        r.c_max = std::max(r.c_max, *std::max_element(c.begin(), c.end()));
+        problem.adopt_steady_state(r.t_final, c.data());
+        std::ostringstream os;
+        os << "KINSOL Newton steady solve (" << r.newton.iters << " iterations) after a CVODE warm-up to t = " << t_warm
+           << " s";
+        r.path = os.str();
+        done = true;
+      } else {
+        r.warnings.push_back("the Newton steady solve did not converge (" + r.newton.message +
+                             "); continued by time integration");
+      }
+    }
+  }
+  if (!done) {
+    integrate(horizon, true, 0.0, 1.0);
+    finish_from_series();
+    r.path = r.newton.attempted ? "CVODE time integration to steady state (after a failed Newton solve)"
+                                : "CVODE time integration to steady state";
     if (!r.steady_reached) {
       std::ostringstream w;
       w << "steady state not reached by t_max = " << t_max << " s (residual " << r.residual.back()
@@ -108,6 +207,8 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
       r.warnings.push_back(w.str());
     }
   }
+  bar.finish();
+  r.stats = cv.stats();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

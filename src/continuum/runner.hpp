@@ -1,5 +1,9 @@
-// Integrates a continuum problem with CVODE, observes IS(t) on the §5 boxes after every step,
-// and stops at steady state (criterion below) or at numerics.t_end.
+// Finds the steady IS of a continuum problem, or integrates it to numerics.t_end, observing
+// IS(t) on the §5 boxes after every CVODE step. Two steady paths (numerics.steady_solver):
+//  - newton (default): CVODE warm-up (problem.newton_warmup()), then KINSOL on the problem's
+//    steady equations with the mass constraint; accepted only if it converges inside [0, 1],
+//    otherwise the time path continues from the warm-up.
+//  - time: CVODE until the criterion below.
 //
 // Steady-state criterion: the state is steady when max_i |dc_i/dt| / lambda < steady_tol, where
 // lambda is the problem's slowest relaxation rate (shear cell: pi^2 D/H^2 + w^2/(4D + wH)).
@@ -12,13 +16,16 @@
 
 #include "continuum/continuum_case.hpp"
 #include "continuum/intensity.hpp"
+#include "time/kinsol_steady.hpp"
 #include "time/solver_stats.hpp"
 
 namespace segflow {
 
 struct ContinuumResult {
   bool steady_reached = false;
-  double t_steady = 0.0;  // s, first time the criterion held (NaN-free: 0 when never)
+  // s. Time path: first time the steady test held. Newton path: first time after which IS(t) of
+  // the warm-up stays within 1 % of the steady IS (-1: not within by the end of the warm-up).
+  double t_steady = 0.0;
   double t_final = 0.0;   // s
   Plateau plateau;        // flat part of IS(t)
   Plateau plateau_normalized;
@@ -28,6 +35,7 @@ struct ContinuumResult {
   long bound_repairs = 0;            // corrector solutions projected back into 0 <= c <= 1 (bound_repair.hpp)
   double max_bound_violation = 0.0;  // largest BDF overshoot repaired
   SolverStats stats;
+  SteadyStats newton;  // the KINSOL solve, when numerics.steady_solver = "newton"
   double wall_s = 0.0;
   std::string path;  // how the result was obtained
   std::vector<double> t, IS, IS_normalized, residual;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -359,7 +360,7 @@ TumblerProblem::Source TumblerProblem::locate(double x, double y) const {
 }
 
 double TumblerProblem::bed_value(std::size_t k, double tq, double t, const double* c) const {
-  if (tq < 0.0) {  // still material that was in the bed at t = 0
+  if (tq < hist_t_.front()) {  // still material that was in the bed at t = 0
     const double u = std::clamp(-tq / tau_[k], 0.0, 1.0) * static_cast<double>(kBandSamples - 1);
     const auto m = std::min(kBandSamples - 2, static_cast<std::size_t>(u));
     const double a = u - static_cast<double>(m);
@@ -472,7 +473,32 @@ void TumblerProblem::on_step_accepted(double t, const double* c) {
   for (std::size_t k = 0; k < nb_; ++k) hist_c_.push_back(c[cell(outflow_column(k), 0)]);
 }
 
-void TumblerProblem::rhs(double t, const double* c, double* dcdt) {
+void TumblerProblem::rhs(double t, const double* c, double* dcdt) { evaluate(t, c, dcdt, false); }
+
+FvSystem* TumblerProblem::steady_system() { return steady_unavailable().empty() ? &steady_view_ : nullptr; }
+
+std::string TumblerProblem::steady_unavailable() const {
+  if (core_radius() > 0.0 && initial_state_ != "mixed")
+    return "the never-visited core (fill > 1/2) keeps turning a non-uniform initial state, so the drum has no steady state";
+  return {};
+}
+
+std::size_t TumblerProblem::conserved_row() {
+  // The layer alone is conservative once inflow = mirror outflow; band rows are not in that sum.
+  return static_cast<std::size_t>(std::max_element(weights_.begin(), weights_.begin() + static_cast<long>(n_layer_)) -
+                                  weights_.begin());
+}
+
+std::vector<double> TumblerProblem::steady_box_concentrations(const double* c) const { return boxes_from(0.0, c, true); }
+
+void TumblerProblem::adopt_steady_state(double t, const double* c) {
+  // A history that has held the current outflow forever.
+  hist_t_ = {-std::numeric_limits<double>::max(), t};
+  hist_c_.assign(2 * nb_, 0.0);
+  for (std::size_t k = 0; k < nb_; ++k) hist_c_[k] = hist_c_[nb_ + k] = c[cell(outflow_column(k), 0)];
+}
+
+void TumblerProblem::evaluate(double t, const double* c, double* dcdt, bool steady) {
   const double deta = 1.0 / static_cast<double>(ny_);
   for (std::size_t i = 0; i < nx_; ++i)
     for (std::size_t j = 0; j < ny_; ++j) {
@@ -480,7 +506,7 @@ void TumblerProblem::rhs(double t, const double* c, double* dcdt) {
       sx_[n] = (i == 0 || i + 1 == nx_) ? 0.0 : mc_slope(c[n] - c[n - ny_], c[n + ny_] - c[n]);
       sy_[n] = (j == 0 || j + 1 == ny_) ? 0.0 : mc_slope(c[n] - c[n - 1], c[n + 1] - c[n]);
     }
-  for (std::size_t k = 0; k < nb_; ++k) cin_[k] = bed_value(k, t - tau_[k], t, c);
+  for (std::size_t k = 0; k < nb_; ++k) cin_[k] = steady ? c[cell(outflow_column(k), 0)] : bed_value(k, t - tau_[k], t, c);
   // xi faces: psi flux is >= 0 (downstream), upwind from the low-xi side.
   for (std::size_t i = 1; i < nx_; ++i)
     for (std::size_t j = 0; j < ny_; ++j) {
@@ -515,7 +541,9 @@ void TumblerProblem::rhs(double t, const double* c, double* dcdt) {
       dcdt[cell(i, j)] = -div / cell_measure_[i];
     }
   // Bed band means: (Q tau) db/dt = Q (c_out - c_in), so layer + bed is a linear invariant.
-  for (std::size_t k = 0; k < nb_; ++k) dcdt[n_layer_ + k] = (c[cell(outflow_column(k), 0)] - cin_[k]) / tau_[k];
+  // Steady limit: b = c_out, written as a rate so that every row has units of 1/s.
+  for (std::size_t k = 0; k < nb_; ++k)
+    dcdt[n_layer_ + k] = (c[cell(outflow_column(k), 0)] - (steady ? c[n_layer_ + k] : cin_[k])) / tau_[k];
 }
 
 SparsityPattern TumblerProblem::jacobian_pattern() const {
@@ -537,17 +565,24 @@ SparsityPattern TumblerProblem::jacobian_pattern() const {
   return SparsityPattern::from_row_stencils(rows);
 }
 
-std::vector<double> TumblerProblem::box_concentrations(double t, const double* c) const {
+std::vector<double> TumblerProblem::box_concentrations(double t, const double* c) const { return boxes_from(t, c, false); }
+
+std::vector<double> TumblerProblem::boxes_from(double t, const double* c, bool steady) const {
   std::vector<double> C(grid_->size(), 0.0);
   for (const auto& e : layer_w_) C[static_cast<std::size_t>(e.box)] += e.w * c[e.cell];
   std::vector<double> v;
   for (std::size_t k = 0; k < nb_; ++k) {
     v.resize(bin_s_[k].size());
+    if (steady) {
+      std::fill(v.begin(), v.end(), c[cell(outflow_column(k), 0)]);
+      for (const auto& e : bed_w_[k]) C[static_cast<std::size_t>(e.box)] += e.w * v[e.bin];
+      continue;
+    }
     // Bin times t - s decrease with n: walk the history backwards instead of searching it.
     std::size_t m = hist_t_.size() - 1;
     for (std::size_t n = 0; n < v.size(); ++n) {
       const double tq = t - bin_s_[k][n];
-      if (tq < 0.0 || tq >= hist_t_[m] || m == 0) {
+      if (tq < hist_t_.front() || tq >= hist_t_[m] || m == 0) {
         v[n] = bed_value(k, tq, t, c);
         continue;
       }

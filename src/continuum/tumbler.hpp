@@ -30,6 +30,7 @@
 // For fill > 1/2 the circles of radius r < |h| - delta0 about the axis never meet the layer
 // (the core); they keep the initial state and simply rotate.
 #pragma once
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,6 +60,14 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   std::vector<double> box_concentrations(double t, const double* c) const override;
   double relaxation_rate() const override { return omega_ / (2.0 * M_PI); }  // one per revolution
   double max_step() const override { return max_step_; }
+  double newton_warmup() const override { return 2.0 * M_PI / omega_; }  // one revolution
+  // Steady equations (Newton path): at steady state every band carries its outflow unchanged,
+  // so the inflow is the mirror outflow at the same time and the band mean equals it.
+  FvSystem* steady_system() override;
+  std::string steady_unavailable() const override;
+  std::size_t conserved_row() override;
+  std::vector<double> steady_box_concentrations(const double* c) const override;
+  void adopt_steady_state(double t, const double* c) override;
   void write_fields(Hdf5File& out, double t, const double* c) const override;
   void write_pictures(const std::string& stem, double t, const double* c) const override;
   nlohmann::json regime() const override;
@@ -79,6 +88,21 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   double concentration_at(double x, double y, double t, const double* c) const;
 
  private:
+  class SteadyView final : public FvSystem {
+   public:
+    explicit SteadyView(TumblerProblem& p) : p_(p) {}
+    std::size_t size() const override { return p_.size(); }
+    void rhs(double, const double* c, double* g) override { p_.evaluate(0.0, c, g, true); }
+    SparsityPattern jacobian_pattern() const override { return p_.jacobian_pattern(); }
+    const std::vector<double>& mass_weights() const override { return p_.mass_weights(); }
+
+   private:
+    TumblerProblem& p_;
+  };
+  // rhs of the delay system (steady = false) or of its steady limit (steady = true).
+  void evaluate(double t, const double* c, double* dcdt, bool steady);
+  std::vector<double> boxes_from(double t, const double* c, bool steady) const;
+
   struct Source {  // where the concentration of a point comes from
     enum Kind { Layer, Bed, Core } kind = Layer;
     std::size_t cell = 0;  // Layer: cell index; Bed: band
@@ -133,6 +157,7 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   std::vector<CoreSample> core_w_;
   std::vector<double> box_w_;
   mutable std::vector<double> sx_, sy_, fx_, fy_, cin_;
+  SteadyView steady_view_{*this};
 };
 
 }  // namespace segflow

@@ -35,7 +35,7 @@ nlohmann::json continuum_summary_json(const LoadedCase& L, const ContinuumResult
   j["IS_steady_normalized"] = r.IS_steady_normalized;
   j["IS_steady_std"] = r.plateau.stddev;
   j["steady_window_s"] = {r.plateau.t_start, r.plateau.t_end};
-  j["t_steady"] = r.steady_reached ? nlohmann::json(r.t_steady) : nlohmann::json(nullptr);
+  j["t_steady"] = r.steady_reached && r.t_steady >= 0.0 ? nlohmann::json(r.t_steady) : nlohmann::json(nullptr);
   j["steady_reached"] = r.steady_reached;
   j["t_final"] = r.t_final;
   j["IS_final"] = r.IS_final;
@@ -46,6 +46,15 @@ nlohmann::json continuum_summary_json(const LoadedCase& L, const ContinuumResult
   j["max_bound_violation_repaired"] = r.max_bound_violation;
   j["solver"] = solver_stats_json(r.stats);
   j["path"] = r.path;
+  if (r.newton.attempted)
+    j["newton"] = {{"converged", r.newton.converged},
+                   {"iters", r.newton.iters},
+                   {"residual_evals", r.newton.residual_evals},
+                   {"residual_evals_jacobian", r.newton.residual_evals_jacobian},
+                   {"jac_evals", r.newton.jac_evals},
+                   {"backtracks", r.newton.backtracks},
+                   {"residual_norm", r.newton.residual_norm},
+                   {"message", r.newton.message}};
   j["wall_s"] = r.wall_s;
   j["warnings"] = all_warnings(L, r);
   j["geometry"] = L.geometry;
@@ -96,6 +105,16 @@ void write_continuum_h5(const std::string& path, const LoadedCase& L, const Cont
   f.attr("/solver", "restarts", r.stats.restarts);
   f.attr("/solver", "projections", r.stats.projections);
   f.attr("/solver", "method", r.stats.method);
+  if (r.newton.attempted) {
+    f.attr("/solver/newton", "converged", static_cast<long>(r.newton.converged));
+    f.attr("/solver/newton", "iters", r.newton.iters);
+    f.attr("/solver/newton", "residual_evals", r.newton.residual_evals);
+    f.attr("/solver/newton", "residual_evals_jacobian", r.newton.residual_evals_jacobian);
+    f.attr("/solver/newton", "jac_evals", r.newton.jac_evals);
+    f.attr("/solver/newton", "backtracks", r.newton.backtracks);
+    f.attr("/solver/newton", "residual_norm", r.newton.residual_norm);
+    f.attr("/solver/newton", "message", r.newton.message);
+  }
   f.write("/series/t", r.t, "s", "time of each accepted CVODE step");
   f.write("/series/IS", r.IS, "-", "intensity of segregation on the output boxes (Eq. 3-20)");
   f.write("/series/IS_normalized", r.IS_normalized, "-", "IS / sqrt(<C>(1-<C>))");
@@ -110,13 +129,23 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
   std::ostringstream os;
   os << "segflow " << SEGFLOW_VERSION << ": " << L.geometry << ", closure '" << L.closure_name << "', diffusion '"
      << L.diffusion_name << "'\n";
-  os << "  steady IS            " << r.IS_steady << "  (normalised " << r.IS_steady_normalized << ", std "
-     << r.plateau.stddev << " over t = " << r.plateau.t_start << " .. " << r.plateau.t_end << " s)\n";
-  if (r.steady_reached) os << "  steady state at      t = " << r.t_steady << " s\n";
-  else os << "  steady state         not reached (t_final = " << r.t_final << " s)\n";
+  os << "  steady IS            " << r.IS_steady << "  (normalised " << r.IS_steady_normalized;
+  if (r.newton.converged) os << ", exact steady state of the discrete equations)\n";
+  else os << ", std " << r.plateau.stddev << " over t = " << r.plateau.t_start << " .. " << r.plateau.t_end << " s)\n";
+  if (r.newton.converged) {
+    if (r.t_steady >= 0.0)
+      os << "  IS within 1 %        from t = " << r.t_steady << " s on (time integration checked to t = " << r.t_final << " s)\n";
+    else os << "  IS within 1 %        not yet by the end of the warm-up (t = " << r.t_final << " s)\n";
+  } else if (r.steady_reached) {
+    os << "  steady state at      t = " << r.t_steady << " s\n";
+  } else {
+    os << "  steady state         not reached (t_final = " << r.t_final << " s)\n";
+  }
   os << "  mass error           " << r.mass_error << " (relative)\n";
   os << "  c range              [" << r.c_min << ", " << r.c_max << "]";
-  if (r.bound_repairs) os << "  (" << r.bound_repairs << " conservative repairs of BDF overshoots up to " << r.max_bound_violation << ")";
+  if (r.bound_repairs)
+    os << "  (" << r.bound_repairs << " BDF steps projected back into [0, 1], conservatively; largest overshoot "
+       << r.max_bound_violation << ")";
   os << "\n";
   const auto terms = L.problem->closure_terms();
   if (!terms.empty()) {
@@ -125,6 +154,7 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
   }
   os << "  regime               " << L.problem->regime().dump() << "\n";
   os << "  solver               " << r.stats.method << "\n                       " << r.stats.summary() << "\n";
+  if (r.newton.attempted) os << "  newton               " << r.newton.summary() << "\n";
   os << "  path                 " << r.path << ", wall " << r.wall_s << " s\n";
   const auto w = all_warnings(L, r);
   for (const auto& x : w) os << "  warning: " << x << "\n";

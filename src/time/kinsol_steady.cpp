@@ -1,0 +1,209 @@
+#include "time/kinsol_steady.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <kinsol/kinsol.h>
+#include <memory>
+#include <nvector/nvector_serial.h>
+#include <sstream>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "core/error.hpp"
+
+namespace segflow {
+
+std::string SteadyStats::summary() const {
+  std::ostringstream os;
+  os << "Newton iters " << iters << ", residual evals " << residual_evals << " (+" << residual_evals_jacobian
+     << " for the Jacobian), Jacobian evals " << jac_evals << ", line-search backtracks " << backtracks
+     << ", final max|G|/rate " << residual_norm << " (" << message << ")";
+  return os.str();
+}
+
+namespace {
+
+struct ContextDeleter { void operator()(SUNContext c) const { SUNContext_Free(&c); } };
+struct VectorDeleter { void operator()(N_Vector v) const { N_VDestroy(v); } };
+struct MatrixDeleter { void operator()(SUNMatrix m) const { SUNMatDestroy(m); } };
+struct SolverDeleter { void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); } };
+struct KinsolDeleter { void operator()(void* m) const { KINFree(&m); } };
+
+using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
+using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
+using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
+using SolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter>;
+using KinsolPtr = std::unique_ptr<void, KinsolDeleter>;
+
+void check(int flag, const char* what) {
+  if (flag < 0) throw NumericalError(std::string(what) + " failed: " + KINGetReturnFlagName(flag));
+}
+
+struct Problem {
+  FvSystem* sys = nullptr;
+  const std::vector<double>* w = nullptr;
+  double mass = 0.0, wsum = 0.0, rate = 1.0;
+  std::size_t row = 0;
+  std::unique_ptr<ColouredJacobian> jac;
+  SparsityPattern full;               // pattern + the conservation row in every column
+  std::vector<long> base_to_full;     // index of each base-pattern entry in `full`
+  std::vector<long> row_entry;        // per column: index of the conservation-row entry in `full`
+  std::vector<double> g, values;
+  long jac_rhs = 0;
+  std::exception_ptr saved;
+  std::string last_message;
+
+  // G scaled: rows / rate; conservation row: relative mass defect.
+  void evaluate(const double* c, double* out) {
+    sys->rhs(0.0, c, out);
+    const std::size_t n = sys->size();
+    for (std::size_t i = 0; i < n; ++i) out[i] /= rate;
+    long double m = 0.0L;
+    for (std::size_t i = 0; i < n; ++i) m += static_cast<long double>((*w)[i]) * c[i];
+    out[row] = static_cast<double>((m - mass) / wsum);
+  }
+
+  static int func_cb(N_Vector u, N_Vector f, void* data) {
+    auto* self = static_cast<Problem*>(data);
+    try {
+      self->evaluate(N_VGetArrayPointer(u), N_VGetArrayPointer(f));
+      const double* d = N_VGetArrayPointer(f);
+      for (std::size_t i = 0; i < self->sys->size(); ++i)
+        if (!std::isfinite(d[i])) return 1;  // recoverable: the line search shortens the step
+      return 0;
+    } catch (...) {
+      self->saved = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int jac_cb(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector) {
+    auto* self = static_cast<Problem*>(data);
+    try {
+      const double* c = N_VGetArrayPointer(u);
+      self->sys->rhs(0.0, c, self->g.data());
+      self->jac->evaluate(*self->sys, 0.0, c, self->g.data(), self->values.data());
+      self->jac_rhs += self->jac->colours();
+      const SparsityPattern& P = self->full;
+      sunindextype* colptr = SUNSparseMatrix_IndexPointers(J);
+      sunindextype* rowval = SUNSparseMatrix_IndexValues(J);
+      double* v = SUNSparseMatrix_Data(J);
+      for (std::size_t j = 0; j <= P.n; ++j) colptr[j] = P.col_ptr[j];
+      for (std::size_t k = 0; k < P.nnz(); ++k) {
+        rowval[k] = P.row_idx[k];
+        v[k] = 0.0;
+      }
+      for (std::size_t k = 0; k < self->values.size(); ++k)
+        if (self->base_to_full[k] >= 0) v[self->base_to_full[k]] = self->values[k] / self->rate;
+      for (std::size_t j = 0; j < P.n; ++j) v[self->row_entry[j]] = (*self->w)[j] / self->wsum;
+      return 0;
+    } catch (...) {
+      self->saved = std::current_exception();
+      return -1;
+    }
+  }
+
+  static void err_cb(int code, const char* module, const char* function, char* msg, void* data) {
+    auto* self = static_cast<Problem*>(data);
+    std::ostringstream os;
+    os << module << "::" << function << " (" << code << "): " << msg;
+    self->last_message = os.str();
+  }
+};
+
+}  // namespace
+
+SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights, double mass, std::size_t conserved_row,
+                         double rate, std::vector<double>& c, const SteadyOptions& opt) {
+  const std::size_t n = residual.size();
+  if (c.size() != n || weights.size() != n || conserved_row >= n || !(rate > 0.0))
+    throw std::logic_error("solve_steady: inconsistent sizes, row or rate");
+  Problem p;
+  p.sys = &residual;
+  p.w = &weights;
+  p.mass = mass;
+  p.rate = rate;
+  p.row = conserved_row;
+  for (double x : weights) p.wsum += x;
+  const SparsityPattern base = residual.jacobian_pattern();
+  p.jac = std::make_unique<ColouredJacobian>(base);
+  p.g.resize(n);
+  p.values.resize(base.nnz());
+  p.full.n = n;
+  p.full.col_ptr.assign(n + 1, 0);
+  p.base_to_full.resize(base.nnz());
+  p.row_entry.resize(n);
+  const long r = static_cast<long>(conserved_row);
+  for (std::size_t j = 0; j < n; ++j) {
+    bool placed = false;
+    for (long k = base.col_ptr[j]; k < base.col_ptr[j + 1]; ++k) {
+      const long i = base.row_idx[k];
+      if (!placed && i >= r) {
+        if (i != r) p.full.row_idx.push_back(r);
+        p.row_entry[j] = static_cast<long>(p.full.row_idx.size()) - (i == r ? 0 : 1);
+        placed = true;
+      }
+      p.base_to_full[static_cast<std::size_t>(k)] = static_cast<long>(p.full.row_idx.size());
+      p.full.row_idx.push_back(i);
+    }
+    if (!placed) {
+      p.row_entry[j] = static_cast<long>(p.full.row_idx.size());
+      p.full.row_idx.push_back(r);
+    }
+    p.full.col_ptr[j + 1] = static_cast<long>(p.full.row_idx.size());
+  }
+  // The conservation row's base entries are overwritten by the weights (the row is replaced).
+  for (std::size_t k = 0; k < base.nnz(); ++k)
+    if (base.row_idx[k] == r) p.base_to_full[k] = -1;
+  SUNContext raw_ctx = nullptr;
+  if (SUNContext_Create(nullptr, &raw_ctx) != 0) throw NumericalError("SUNContext_Create failed");
+  ContextPtr ctx(raw_ctx);
+  const auto nn = static_cast<sunindextype>(n);
+  VectorPtr u(N_VNew_Serial(nn, raw_ctx)), scale(N_VNew_Serial(nn, raw_ctx));
+  std::copy(c.begin(), c.end(), N_VGetArrayPointer(u.get()));
+  N_VConst(1.0, scale.get());
+  MatrixPtr A(SUNSparseMatrix(nn, nn, static_cast<sunindextype>(p.full.nnz()), CSC_MAT, raw_ctx));
+  SolverPtr LS(SUNLinSol_KLU(u.get(), A.get(), raw_ctx));
+  if (!A || !LS) throw NumericalError("cannot create the sparse matrix or the KLU solver");
+  KinsolPtr mem(KINCreate(raw_ctx));
+  void* km = mem.get();
+  check(KINSetErrHandlerFn(km, &Problem::err_cb, &p), "KINSetErrHandlerFn");
+  check(KINInit(km, &Problem::func_cb, u.get()), "KINInit");
+  check(KINSetUserData(km, &p), "KINSetUserData");
+  check(KINSetLinearSolver(km, LS.get(), A.get()), "KINSetLinearSolver");
+  check(KINSetJacFn(km, &Problem::jac_cb), "KINSetJacFn");
+  check(KINSetFuncNormTol(km, opt.ftol), "KINSetFuncNormTol");
+  check(KINSetScaledStepTol(km, opt.step_tol), "KINSetScaledStepTol");
+  check(KINSetNumMaxIters(km, opt.max_iters), "KINSetNumMaxIters");
+  check(KINSetMaxSetupCalls(km, 1), "KINSetMaxSetupCalls");  // exact Newton: limiters make J vary
+
+  SteadyStats s;
+  s.attempted = true;
+  const int flag = KINSol(km, u.get(), KIN_LINESEARCH, scale.get(), scale.get());
+  if (p.saved) std::rethrow_exception(p.saved);
+  KINGetNumNonlinSolvIters(km, &s.iters);
+  KINGetNumFuncEvals(km, &s.residual_evals);
+  KINGetNumJacEvals(km, &s.jac_evals);
+  KINGetNumBacktrackOps(km, &s.backtracks);
+  KINGetFuncNorm(km, &s.residual_norm);
+  s.residual_evals_jacobian = p.jac_rhs;
+  s.converged = flag == KIN_SUCCESS || flag == KIN_INITIAL_GUESS_OK;
+  s.message = KINGetReturnFlagName(flag);
+  if (!s.converged && !p.last_message.empty()) s.message += ": " + p.last_message;
+  if (s.converged) {
+    // Verify in the max norm ourselves: KIN_STEP_LT_STPTOL is not success, but be explicit anyway.
+    std::vector<double> g(n);
+    p.evaluate(N_VGetArrayPointer(u.get()), g.data());
+    double worst = 0.0;
+    for (double x : g) worst = std::max(worst, std::abs(x));
+    s.residual_norm = worst;
+    s.converged = worst <= opt.ftol * (1 + 1e-12);
+    const double* uv = N_VGetArrayPointer(u.get());
+    if (s.converged) c.assign(uv, uv + n);
+  }
+  return s;
+}
+
+}  // namespace segflow
