@@ -43,7 +43,7 @@ Schema continuum_schema(const std::string& geometry, const std::string& closure,
   s.add(real_key("numerics.rtol", "-", 1e-6, 1e-12, 1e-2, "CVODE relative tolerance"));
   s.add(real_key("numerics.atol", "-", 1e-10, 1e-16, 1e-3, "CVODE absolute tolerance on c"));
   s.add(real_key("numerics.t_end", "s", 0.0, 0.0, 1e9, "integrate to this time instead of stopping at steady state (0: stop at steady state)"));
-  s.add(real_key("numerics.t_max", "s", 0.0, 0.0, 1e12, "give up the steady search at this time (0: 1e4 relaxation times)"));
+  s.add(real_key("numerics.t_max", "s", 0.0, 0.0, 1e12, "give up the steady search at this time (0: 200 relaxation times; tumbler: 200 revolutions)"));
   s.add(real_key("numerics.steady_tol", "-", 1e-6, 1e-14, 1e-1, "steady when max|dc/dt| / lambda < steady_tol (lambda: slowest relaxation rate)", true));
   s.add(int_key("numerics.max_steps", 500000, 10, 100000000, "maximum CVODE steps"));
   s.add(string_key("numerics.steady_solver", std::string("newton"), {"newton", "time"},

@@ -23,6 +23,8 @@ constexpr double kNewtonBoundFactor = 10.0;
 constexpr double kSettleFraction = 0.01;
 // How many warm-up lengths of time integration may be spent to find when IS settles.
 constexpr int kSettleBudget = 10;
+// Step budget of the pseudo-transient continuation.
+constexpr long kPseudoSteps = 5000;
 
 // First time after which IS(t) stays within kSettleFraction of IS_steady (over the recorded series);
 // negative if the last sample is still outside.
@@ -71,7 +73,7 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
   CvodeIntegrator cv(sys, c0, 0.0, io);
   const double lambda = problem.relaxation_rate();
   const bool to_t_end = opt.t_end > 0.0;
-  const double t_max = opt.t_max > 0.0 ? opt.t_max : 1e4 / lambda;
+  const double t_max = opt.t_max > 0.0 ? opt.t_max : 200.0 / lambda;
   const double horizon = to_t_end ? opt.t_end : t_max;
   ProgressBar bar(problem.name(), progress_bar);
 
@@ -145,11 +147,11 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
     } else {
       const double t_warm = std::min(horizon, opt.warmup > 0.0 ? opt.warmup : problem.newton_warmup());
       integrate(t_warm, false, 0.0, 0.9);
-      std::vector<double> c(cv.state(), cv.state() + sys.size());
       SteadyOptions so;
       so.ftol = 0.1 * opt.steady_tol;  // same measure as the time path's test, max|G|/lambda
-      r.newton = solve_steady(*steady, sys.mass_weights(), problem.initial_mass(), problem.conserved_row(), lambda, c, so);
-      if (r.newton.converged) {
+      auto newton_from = [&](std::vector<double>& c) {
+        r.newton = solve_steady(*steady, sys.mass_weights(), problem.initial_mass(), problem.conserved_row(), lambda, c, so);
+        if (!r.newton.converged) return false;
         const auto [lo, hi] = problem.bounds(c.data());
         const double tol = std::max(1e-12, kNewtonBoundFactor * so.ftol);
         if (lo < -tol || hi > 1.0 + tol) {
@@ -157,8 +159,52 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
           std::ostringstream os;
           os << "root outside 0 <= c <= 1 (c in [" << lo << ", " << hi << "])";
           r.newton.message = os.str();
-        } else {
-          repair_bounds(c, sys.mass_weights(), stencil);  // below the solve's accuracy; conservative
+          return false;
+        }
+        repair_bounds(c, sys.mass_weights(), stencil);  // below the solve's accuracy; conservative
+        return true;
+      };
+      std::vector<double> c(cv.state(), cv.state() + sys.size());
+      std::ostringstream how;
+      if (newton_from(c)) {
+        how << "KINSOL Newton steady solve (" << r.newton.iters << " iterations) after a CVODE warm-up to t = " << t_warm
+            << " s";
+      } else {
+        // Globalisation: pseudo-transient continuation, i.e. CVODE on dc/dt = G(c) (the steady
+        // equations, no delay), whose steps grow without bound as G -> 0; then Newton again.
+        r.warnings.push_back("Newton from the warm-up state did not converge (" + r.newton.message +
+                             "); used pseudo-transient continuation on the steady equations");
+        c.assign(cv.state(), cv.state() + sys.size());
+        IntegratorOptions po = io;
+        po.max_step = 0.0;
+        CvodeIntegrator pt(*steady, c, 0.0, po);
+        const double tau_max = 1e6 / lambda;
+        std::vector<double> g(sys.size());
+        auto residual_of = [&](const double* x) {
+          steady->rhs(0.0, x, g.data());
+          double m = 0.0;
+          for (double d : g) m = std::max(m, std::abs(d) / lambda);
+          return m;
+        };
+        double res = INFINITY;
+        // A state where BDF takes huge steps but G stays above tolerance is a limiter limit cycle, not a root.
+        while (pt.time() < tau_max && res > so.ftol && pt.stats().steps < kPseudoSteps) {
+          pt.step(tau_max);
+          res = residual_of(pt.state());
+        }
+        r.pseudo = pt.stats();
+        c.assign(pt.state(), pt.state() + sys.size());
+        if (res <= so.ftol) {
+          // Converged in pseudo-time: mass is conserved by BDF and bounds by the projection.
+          r.newton.converged = true;
+          r.newton.residual_norm = res;
+          r.newton.message = "converged by pseudo-transient continuation";
+          how << "pseudo-transient CVODE on the steady equations (" << r.pseudo.steps
+              << " steps, max|G|/lambda = " << res << ") after a CVODE warm-up to t = " << t_warm << " s";
+        } else if (newton_from(c)) {
+          how << "pseudo-transient CVODE on the steady equations (" << r.pseudo.steps
+              << " steps) + KINSOL Newton steady solve (" << r.newton.iters << " iterations), after a CVODE warm-up to t = "
+              << t_warm << " s";
         }
       }
       if (r.newton.converged) {
@@ -184,13 +230,10 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
         r.c_min = std::min(r.c_min, *std::min_element(c.begin(), c.end()));
         r.c_max = std::max(r.c_max, *std::max_element(c.begin(), c.end()));
         problem.adopt_steady_state(r.t_final, c.data());
-        std::ostringstream os;
-        os << "KINSOL Newton steady solve (" << r.newton.iters << " iterations) after a CVODE warm-up to t = " << t_warm
-           << " s";
-        r.path = os.str();
+        r.path = how.str();
         done = true;
       } else {
-        r.warnings.push_back("the Newton steady solve did not converge (" + r.newton.message +
+        r.warnings.push_back("the steady solve did not converge (" + r.newton.message +
                              "); continued by time integration");
       }
     }

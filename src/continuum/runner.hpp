@@ -35,7 +35,8 @@ struct ContinuumResult {
   long bound_repairs = 0;            // corrector solutions projected back into 0 <= c <= 1 (bound_repair.hpp)
   double max_bound_violation = 0.0;  // largest BDF overshoot repaired
   SolverStats stats;
-  SteadyStats newton;  // the KINSOL solve, when numerics.steady_solver = "newton"
+  SteadyStats newton;  // the (last) KINSOL solve, when numerics.steady_solver = "newton"
+  SolverStats pseudo;  // pseudo-transient continuation before Newton, if it was needed (steps > 0)
   double wall_s = 0.0;
   std::string path;  // how the result was obtained
   std::vector<double> t, IS, IS_normalized, residual;

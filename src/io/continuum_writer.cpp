@@ -46,6 +46,7 @@ nlohmann::json continuum_summary_json(const LoadedCase& L, const ContinuumResult
   j["max_bound_violation_repaired"] = r.max_bound_violation;
   j["solver"] = solver_stats_json(r.stats);
   j["path"] = r.path;
+  if (r.pseudo.steps > 0) j["pseudo_transient"] = solver_stats_json(r.pseudo);
   if (r.newton.attempted)
     j["newton"] = {{"converged", r.newton.converged},
                    {"iters", r.newton.iters},
@@ -105,6 +106,13 @@ void write_continuum_h5(const std::string& path, const LoadedCase& L, const Cont
   f.attr("/solver", "restarts", r.stats.restarts);
   f.attr("/solver", "projections", r.stats.projections);
   f.attr("/solver", "method", r.stats.method);
+  if (r.pseudo.steps > 0) {
+    f.attr("/solver/pseudo_transient", "steps", r.pseudo.steps);
+    f.attr("/solver/pseudo_transient", "rhs_evals", r.pseudo.rhs_evals);
+    f.attr("/solver/pseudo_transient", "jac_evals", r.pseudo.jac_evals);
+    f.attr("/solver/pseudo_transient", "error_test_fails", r.pseudo.error_test_fails);
+    f.attr("/solver/pseudo_transient", "nonlinear_conv_fails", r.pseudo.nonlinear_conv_fails);
+  }
   if (r.newton.attempted) {
     f.attr("/solver/newton", "converged", static_cast<long>(r.newton.converged));
     f.attr("/solver/newton", "iters", r.newton.iters);
@@ -154,6 +162,7 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
   }
   os << "  regime               " << L.problem->regime().dump() << "\n";
   os << "  solver               " << r.stats.method << "\n                       " << r.stats.summary() << "\n";
+  if (r.pseudo.steps > 0) os << "  pseudo-transient     " << r.pseudo.summary() << "\n";
   if (r.newton.attempted) os << "  newton               " << r.newton.summary() << "\n";
   os << "  path                 " << r.path << ", wall " << r.wall_s << " s\n";
   const auto w = all_warnings(L, r);
