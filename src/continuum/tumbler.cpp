@@ -34,8 +34,8 @@ void declare_tumbler_keys(Schema& s) {
   s.add(real_key("flow.shear_rate", "1/s", std::nullopt, 0.0, 1e5, "layer shear rate; unset: Eq. 3-3 from the angles", true));
   s.add(real_key("flow.M", "-", 1.36, 0.0, 100.0, "constant M of Eq. 3-3 (Chou & Lee)", true));
   s.add(real_key("flow.packing_fraction", "-", 0.55, 0.3, 0.74, "solid fraction for the lithostatic layer pressure"));
-  s.add(int_key("numerics.cells_along", 40, 4, 100000, "layer cells along the surface (xi = x/L); even, so each bottom face is inflow or outflow"));
-  s.add(int_key("numerics.cells_across", 16, 2, 100000, "layer cells across the layer (eta = y/delta)"));
+  s.add(int_key("numerics.cells_along", 60, 4, 100000, "layer cells along the surface (xi = x/L); even, so each bottom face is inflow or outflow"));
+  s.add(int_key("numerics.cells_across", 24, 2, 100000, "layer cells across the layer (eta = y/delta)"));
   s.add(int_key("numerics.history_per_revolution", 50, 4, 1000000,
                 "largest step = one revolution / this; sets how finely the bed's delay history is sampled in time"));
   s.add_table_doc("output", "What is measured and written.");

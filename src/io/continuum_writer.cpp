@@ -160,7 +160,15 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
     os << "  closure terms:\n";
     for (const auto& t : terms) os << "    - " << t << "\n";
   }
-  os << "  regime               " << L.problem->regime().dump() << "\n";
+  const auto reg = L.problem->regime();
+  std::ostringstream readable;
+  if (reg.contains("I_min") && reg.contains("I_max"))
+    readable << "I in [" << reg["I_min"].get<double>() << ", " << reg["I_max"].get<double>() << "]";
+  if (reg.contains("Froude")) readable << (readable.tellp() > 0 ? ", " : "") << "Fr = " << reg["Froude"].get<double>();
+  if (reg.contains("Peclet") && reg["Peclet"].is_number())
+    readable << (readable.tellp() > 0 ? ", " : "") << "Pe = " << reg["Peclet"].get<double>();
+  if (readable.tellp() > 0) os << "  regime               " << readable.str() << "\n";
+  os << "  regime (all)         " << reg.dump() << "\n";
   os << "  solver               " << r.stats.method << "\n                       " << r.stats.summary() << "\n";
   if (r.pseudo.steps > 0) os << "  pseudo-transient     " << r.pseudo.summary() << "\n";
   if (r.newton.attempted) os << "  newton               " << r.newton.summary() << "\n";

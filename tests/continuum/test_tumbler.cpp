@@ -2,6 +2,7 @@
 // the bed, mass, bounds, mixing, fills, the never-visited core, grid convergence, extremes, CLI.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 #include "continuum/runner.hpp"
 #include "continuum/tumbler.hpp"
 #include "continuum/tumbler_boxes.hpp"
+#include "time/cvode_integrator.hpp"
 
 using namespace segflow;
 
@@ -35,6 +37,9 @@ rho = 2500.0
 [species2]
 d = 3e-3
 rho = 7900.0
+[numerics]
+cells_along = 40
+cells_across = 16
 [closure]
 model = "constant"
 )";
@@ -245,5 +250,98 @@ TEST(Tumbler, ExtremesStayStable) {
     EXPECT_LT(r.mass_error, 1e-12) << label;
     EXPECT_GE(r.c_min, -1e-4) << label;  // rtol = 1e-4
     EXPECT_LE(r.c_max, 1 + 1e-4) << label;
+  }
+}
+
+// ---------------------------------------------------------------- steady solve (Newton)
+
+namespace {
+const std::string kMainCase = std::string(SEGFLOW_SOURCE_DIR) + "/cases/tumbler.toml";
+
+std::unique_ptr<LoadedCase> load_main(std::vector<std::string> sets) {
+  std::vector<Override> o;
+  for (const auto& s : sets) o.push_back(parse_override(s));
+  return load_continuum_case(RawCase::from_file(kMainCase), o);
+}
+}  // namespace
+
+TEST(TumblerSteady, NewtonRootIsAFixedPointOfTheDelaySystem) {
+  // The Newton path solves the steady limit of the delay equations (inflow = mirror outflow).
+  // If that limit is right, time integration of the full delay system started from the root,
+  // with a bed history that has held it forever, stays there: over one revolution the state may
+  // move only by the Newton residual (max|G|/lambda < 0.1 steady_tol) times the elapsed
+  // relaxation times, plus the integrator's tolerance.
+  auto L = load({"closure.w_s=0.01", "numerics.rtol=1e-7", "numerics.atol=1e-10"});
+  const auto r = run_continuum(*L->problem, L->numerics);
+  ASSERT_TRUE(r.newton.converged) << r.newton.message;
+  ASSERT_NE(r.path.find("KINSOL"), std::string::npos) << r.path;
+  EXPECT_LT(r.mass_error, 1e-12);
+  EXPECT_GE(*std::min_element(r.c_final.begin(), r.c_final.end()), 0.0);
+  EXPECT_LE(*std::max_element(r.c_final.begin(), r.c_final.end()), 1.0);
+  EXPECT_GT(r.IS_steady, 0.1);  // segregated: w_s delta0 / D ~ 22
+
+  auto& T = tumbler(*L);
+  T.adopt_steady_state(0.0, r.c_final.data());
+  IntegratorOptions io;
+  io.rtol = 1e-8;
+  io.atol = 1e-11;
+  io.max_step = T.max_step();
+  CvodeIntegrator cv(T, r.c_final, 0.0, io);
+  const double Tp = period(*L);
+  cv.advance_to(Tp);
+  double drift = 0.0;
+  for (std::size_t i = 0; i < r.c_final.size(); ++i) drift = std::max(drift, std::abs(cv.state()[i] - r.c_final[i]));
+  const double IS_T = intensity_of_segregation(T.box_concentrations(Tp, cv.state())).IS;
+  std::printf("steady root: IS %.8f, after one revolution of the delay system %.8f, max|dc| %.3g\n", r.IS_steady, IS_T,
+              drift);
+  EXPECT_LT(drift, 1e-5);
+  EXPECT_NEAR(IS_T, r.IS_steady, 1e-6);
+}
+
+TEST(TumblerSteady, MainCaseSteadyISConvergesAtSecondOrderAndDefaultIsWithinOnePercent) {
+  // The default main job (cases/tumbler.toml, rheology) at 20 x 8 ... 120 x 48 cells. The finest
+  // pair gives the observed order p; Richardson extrapolation with it gives the grid-converged IS.
+  struct Run { long nx, ny; double IS; };
+  std::vector<Run> runs{{30, 12, 0}, {60, 24, 0}, {120, 48, 0}};
+  for (auto& g : runs) {
+    auto L = load_main({"numerics.cells_along=" + std::to_string(g.nx), "numerics.cells_across=" + std::to_string(g.ny)});
+    const auto r = run_continuum(*L->problem, L->numerics);
+    ASSERT_TRUE(r.newton.converged) << g.nx << "x" << g.ny << ": " << r.newton.message;
+    g.IS = r.IS_steady;
+  }
+  const double d1 = runs[1].IS - runs[0].IS, d2 = runs[2].IS - runs[1].IS;
+  const double p = std::log2(d1 / d2);
+  const double IS_inf = runs[2].IS + d2 / (std::pow(2.0, p) - 1.0);
+  const double err_default = std::abs(runs[1].IS - IS_inf) / IS_inf;
+  std::printf("steady IS: 30x12 %.6f, 60x24 %.6f, 120x48 %.6f; observed order %.2f; extrapolated %.6f; default error %.2f %%\n",
+              runs[0].IS, runs[1].IS, runs[2].IS, p, IS_inf, 100 * err_default);
+  EXPECT_GT(p, 1.5);  // MUSCL + Godunov: second order where smooth, first at the limited fronts
+  EXPECT_LT(p, 2.6);
+  EXPECT_LT(err_default, 0.01);  // issue 4: the default within 1 % of the grid-converged value
+  EXPECT_LT(std::abs(runs[1].IS - runs[2].IS) / runs[2].IS, 0.01);
+}
+
+TEST(TumblerSteady, DensityAndSizeRatioExtremesStayBoundedAndConservative) {
+  // The rheology closure from density ratio 1 to 20 and size ratio 1 to 0.2, the start of a
+  // segregated run (half a revolution, where the fronts are sharpest): no CVODE failure, mass to
+  // round-off, 0 <= c <= 1 (the projection keeps it exactly; the overshoot it removed is reported).
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases{
+      {"density ratio 1 (no segregation term)", {"species2.rho=2500"}},
+      {"density ratio 20", {"species1.rho=395"}},
+      {"size ratio 0.5", {"species2.rho=2500", "species2.d=1.5e-3"}},
+      {"size ratio 0.2", {"species2.rho=2500", "species2.d=6e-4"}}};
+  for (const auto& [label, sets] : cases) {
+    auto s = sets;
+    s.insert(s.end(), {"initial.state=segregated", "numerics.t_end=2.5", "numerics.cells_along=40", "numerics.cells_across=16"});
+    auto L = load_main(s);
+    ContinuumResult r;
+    ASSERT_NO_THROW(r = run_continuum(*L->problem, L->numerics)) << label;
+    std::printf("%s: Pe %.3g, steps %ld, projected %ld (largest overshoot %.2g), c in [%.2g, 1 + %.2g], mass %.2g, IS %.3f\n",
+                label.c_str(), L->problem->regime()["Peclet"].get<double>(), r.stats.steps, r.bound_repairs,
+                r.max_bound_violation, r.c_min, r.c_max - 1, r.mass_error, r.IS_final);
+    EXPECT_LT(r.mass_error, 1e-12) << label;
+    EXPECT_GE(r.c_min, -1e-12) << label;
+    EXPECT_LE(r.c_max, 1 + 1e-12) << label;
+    EXPECT_GT(r.IS_final, 0.0) << label;
   }
 }
