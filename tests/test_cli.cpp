@@ -135,3 +135,47 @@ TEST_F(Cli, NumericalFailureExitsThreeWithFlagAndStatistics) {
   EXPECT_NE(r.output.find("steps"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "res.h5"));
 }
+
+TEST_F(Cli, TumblerMainJobHasTheShearCellKeysAndWritesItsFiles) {
+  // `segflow --case tumbler --model rheology`: the user's main job, through the installed front end.
+  const CmdResult r = run("--case tumbler --model rheology --out drum.h5 --json", dir_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  write("good.toml", kGood);
+  const CmdResult s = run("--case good.toml --out cell.h5 --json", dir_);
+  ASSERT_EQ(s.status, 0) << s.output;
+  const auto js = nlohmann::json::parse(s.output);
+  for (const auto& [k, v] : js.items()) EXPECT_TRUE(j.contains(k)) << "shear-cell key missing in the tumbler: " << k;
+  for (const auto& [k, v] : j.items()) EXPECT_TRUE(js.contains(k)) << "tumbler-only key: " << k;
+  EXPECT_NE(j["path"].get<std::string>().find("KINSOL"), std::string::npos) << j["path"];
+  EXPECT_TRUE(j["newton"]["converged"].get<bool>());
+  const double IS = j["IS_steady"].get<double>();
+  EXPECT_GT(IS, 0.2);  // glass/steel at density ratio 3.16 segregates strongly
+  EXPECT_LT(IS, 0.5);  // IS <= sqrt(C(1-C)) = 0.5 at c0 = 0.5
+  EXPECT_LT(j["mass_error"].get<double>(), 1e-12);
+  EXPECT_GE(j["c_min"].get<double>(), -1e-12);  // bounds to round-off (bound_repair.hpp tolerance 1e-13)
+  EXPECT_LE(j["c_max"].get<double>(), 1.0 + 1e-12);
+  EXPECT_GT(j["regime"]["Froude"].get<double>(), 1e-2);  // the thesis drum sits at the rolling edge ...
+  bool froude_warned = false;  // ... and says so
+  for (const auto& w : j["warnings"]) froude_warned |= w.get<std::string>().find("Froude") != std::string::npos;
+  EXPECT_TRUE(froude_warned);
+  for (const char* f : {"drum.h5", "drum.xdmf", "drum_concentration.png", "drum_IS.png"}) {
+    ASSERT_TRUE(fs::exists(dir_ / f)) << f;
+    EXPECT_GT(fs::file_size(dir_ / f), 100u) << f;
+  }
+  std::ifstream png(dir_ / "drum_concentration.png", std::ios::binary);
+  char sig[8] = {};
+  png.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  const hid_t f = H5Fopen((dir_ / "drum.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  for (const char* d : {"/layer/c", "/bed/mean_concentration", "/boxes/area", "/series/t", "/series/IS"})
+    EXPECT_GT(H5Lexists(f, d, H5P_DEFAULT), 0) << d;
+  for (const char* a : {"segflow_version", "case_resolved_toml", "IS_steady", "path"}) EXPECT_GT(H5Aexists(f, a), 0) << a;
+  H5Fclose(f);
+  // The readable summary names the regime and the closure terms.
+  const CmdResult t = run("--case tumbler --model rheology --out drum2.h5 --no-plots --quiet", dir_);
+  ASSERT_EQ(t.status, 0) << t.output;
+  for (const char* k : {"steady IS", "IS within 1 %", "I in [", "Fr = ", "closure terms", "density: Eq. 4-9", "newton"})
+    EXPECT_NE(t.output.find(k), std::string::npos) << k << "\n" << t.output;
+}

@@ -132,19 +132,27 @@ TEST(Tumbler, PureTransportKeepsIntensityOverOneRevolution) {
   // D = w_s = 0 and species on separate orbits: the exact solution is steady, so any change of
   // IS after one revolution is numerical diffusion (layer) or error of the bed delay line.
   const double T = 5.0;  // 12 RPM
-  auto L = load({"closure.w_s=0", "diffusion.model=constant", "diffusion.D=0", "initial.state=segregated",
-                 "initial.layout=radial", "numerics.t_end=5"});
-  const auto r = run_continuum(*L->problem, L->numerics);
-  ASSERT_NEAR(r.t_final, T, 1e-9 * T);
-  const double IS0 = r.IS.front(), IS1 = r.IS.back();
-  std::printf("pure transport: IS(0) = %.6f, IS(T) = %.6f, change %.3f %%\n", IS0, IS1, 100 * (IS1 / IS0 - 1));
-  EXPECT_GT(IS0, 0.3);  // a sharp radial step on ~86 boxes
+  std::vector<double> loss;
+  for (const char* grid : {"40", "60"}) {
+    const std::string nx = grid, ny = std::string(grid) == "40" ? "16" : "24";
+    auto L = load({"closure.w_s=0", "diffusion.model=constant", "diffusion.D=0", "initial.state=segregated",
+                   "initial.layout=radial", "numerics.t_end=5", "numerics.cells_along=" + nx, "numerics.cells_across=" + ny});
+    const auto r = run_continuum(*L->problem, L->numerics);
+    ASSERT_NEAR(r.t_final, T, 1e-9 * T);
+    const double IS0 = r.IS.front(), IS1 = r.IS.back();
+    std::printf("pure transport %sx%s: IS(0) = %.6f, IS(T) = %.6f, change %.3f %%\n", nx.c_str(), ny.c_str(), IS0, IS1,
+                100 * (IS1 / IS0 - 1));
+    EXPECT_GT(IS0, 0.3);  // a sharp radial step on ~86 boxes
+    EXPECT_LT(IS1, IS0 * (1 + 1e-9));  // transport cannot sharpen the profile
+    EXPECT_LT(r.mass_error, 1e-12);
+    loss.push_back(1 - IS1 / IS0);
+  }
   // Issue 4 asks for 1 %. The bed (a delay line) adds no diffusion, but the layer's MUSCL fluxes
-  // on the mapped grid smear the step where streamlines cross the grid: measured -6.4 % at the
-  // default 40 x 16 (-3 % with superbee, about first order in cells_across). Guard that figure.
-  EXPECT_LT(IS1, IS0 * (1 + 1e-9));  // transport cannot sharpen the profile
-  EXPECT_NEAR(IS1 / IS0, 1.0, 0.07);
-  EXPECT_LT(r.mass_error, 1e-12);
+  // on the mapped grid smear the step where streamlines cross the grid lines. Measured: 6.35 %
+  // at 40 x 16, 3.61 % at the default 60 x 24, 1.33 % at 120 x 48 (order ~1.4; see
+  // validation/tumbler/NOTES.md). Guard the default's figure and the convergence; 1 % is not met.
+  EXPECT_LT(loss[1], 0.04);
+  EXPECT_LT(loss[1], 0.7 * loss[0]);
 }
 
 TEST(Tumbler, HalvesReturnAfterOneRevolutionOfTheBed) {
