@@ -166,9 +166,20 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
       };
       std::vector<double> c(cv.state(), cv.state() + sys.size());
       std::ostringstream how;
-      if (newton_from(c)) {
-        how << "KINSOL Newton steady solve (" << r.newton.iters << " iterations) after a CVODE warm-up to t = " << t_warm
-            << " s";
+      bool ok = newton_from(c);
+      if (!ok) {
+        // Limiter kinks can make exact Newton cycle; a Jacobian frozen over a few iterations often
+        // does not (measured on an 80 x 32 drum). Same start, no extra time integration.
+        r.warnings.push_back("exact Newton from the warm-up state did not converge (" + r.newton.message +
+                             "); retried with the Jacobian refreshed every 5 iterations");
+        c.assign(cv.state(), cv.state() + sys.size());
+        so.setup_every = 5;
+        ok = newton_from(c);
+        so.setup_every = 1;
+      }
+      if (ok) {
+        how << "KINSOL Newton steady solve (" << r.newton.iters << " iterations"
+            << ") after a CVODE warm-up to t = " << t_warm << " s";
       } else {
         // Globalisation: pseudo-transient continuation, i.e. CVODE on dc/dt = G(c) (the steady
         // equations, no delay), whose steps grow without bound as G -> 0; then Newton again.

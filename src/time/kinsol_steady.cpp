@@ -177,7 +177,7 @@ SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights,
   check(KINSetFuncNormTol(km, opt.ftol), "KINSetFuncNormTol");
   check(KINSetScaledStepTol(km, opt.step_tol), "KINSetScaledStepTol");
   check(KINSetNumMaxIters(km, opt.max_iters), "KINSetNumMaxIters");
-  check(KINSetMaxSetupCalls(km, 1), "KINSetMaxSetupCalls");  // exact Newton: limiters make J vary
+  check(KINSetMaxSetupCalls(km, opt.setup_every), "KINSetMaxSetupCalls");
 
   SteadyStats s;
   s.attempted = true;

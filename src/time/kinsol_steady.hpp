@@ -19,6 +19,7 @@ struct SteadyOptions {
   double ftol = 1e-10;       // max_i |G_i| / rate at convergence
   double step_tol = 1e-14;   // smallest scaled Newton step before KINSOL gives up
   long max_iters = 200;
+  long setup_every = 1;      // Jacobian + factorisation every this many iterations (1: exact Newton)
 };
 
 struct SteadyStats {
