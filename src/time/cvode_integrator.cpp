@@ -11,6 +11,7 @@
 
 #include "continuum/fv_system.hpp"
 #include "core/error.hpp"
+#include "time/sundials_handles.hpp"
 
 namespace segflow {
 
@@ -25,16 +26,13 @@ std::string SolverStats::summary() const {
 
 namespace {
 
-struct ContextDeleter { void operator()(SUNContext c) const { SUNContext_Free(&c); } };
-struct VectorDeleter { void operator()(N_Vector v) const { N_VDestroy(v); } };
-struct MatrixDeleter { void operator()(SUNMatrix m) const { SUNMatDestroy(m); } };
-struct SolverDeleter { void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); } };
+using sundials::ContextPtr;
+using sundials::MatrixPtr;
+using sundials::SolverPtr;
+using sundials::VectorPtr;
+
 struct CvodeDeleter { void operator()(void* m) const { CVodeFree(&m); } };
 
-using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
-using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
-using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
-using SolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter>;
 using CvodePtr = std::unique_ptr<void, CvodeDeleter>;
 
 void check(int flag, const char* what) {

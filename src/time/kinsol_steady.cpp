@@ -12,6 +12,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "core/error.hpp"
+#include "time/sundials_handles.hpp"
 
 namespace segflow {
 
@@ -25,16 +26,13 @@ std::string SteadyStats::summary() const {
 
 namespace {
 
-struct ContextDeleter { void operator()(SUNContext c) const { SUNContext_Free(&c); } };
-struct VectorDeleter { void operator()(N_Vector v) const { N_VDestroy(v); } };
-struct MatrixDeleter { void operator()(SUNMatrix m) const { SUNMatDestroy(m); } };
-struct SolverDeleter { void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); } };
+using sundials::ContextPtr;
+using sundials::MatrixPtr;
+using sundials::SolverPtr;
+using sundials::VectorPtr;
+
 struct KinsolDeleter { void operator()(void* m) const { KINFree(&m); } };
 
-using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
-using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
-using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
-using SolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter>;
 using KinsolPtr = std::unique_ptr<void, KinsolDeleter>;
 
 void check(int flag, const char* what) {
