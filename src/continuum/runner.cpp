@@ -175,7 +175,6 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
         c.assign(cv.state(), cv.state() + sys.size());
         so.setup_every = 5;
         ok = newton_from(c);
-        so.setup_every = 1;
       }
       if (ok) {
         how << "KINSOL Newton steady solve (" << r.newton.iters << " iterations"
