@@ -50,7 +50,7 @@ Schema continuum_schema(const std::string& geometry, const std::string& closure,
                    "how a steady state is found when t_end = 0: newton (CVODE warm-up, then a KINSOL Newton solve of the "
                    "steady equations; falls back to time integration if Newton fails) or time (CVODE until the steady test holds)"));
   s.add(real_key("numerics.warmup", "s", 0.0, 0.0, 1e9,
-                 "CVODE time before the Newton solve (0: the geometry's default, 2 relaxation times; tumbler: 2 revolutions)"));
+                 "CVODE time before the Newton solve (0: the geometry's default, 2 relaxation times; tumbler: one revolution)"));
   s.add_table_doc("initial", "Initial state.");
   s.add(string_key("initial.state", std::string("mixed"), {"mixed", "segregated", "inverted"},
                    "mixed: c = c0 everywhere; segregated: species 1 on top; inverted: species 1 at the bottom"));
