@@ -259,15 +259,18 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
     const double frac = seg ? 1.0 - c0 : c0;  // segregated: species 2 (sinking) on the inner orbits
     split_ = r[std::min(r.size() - 1, static_cast<std::size_t>(frac * static_cast<double>(r.size())))];
   }
-  initial_band_.assign(nb_, std::vector<double>(kBandSamples));
-  for (std::size_t k = 0; k < nb_; ++k) {
-    const double xe = xi_c_[outflow_column(k)], r = interface_radius(xe), ph = half_angle(xe);
-    for (std::size_t m = 0; m < kBandSamples; ++m) {
-      const double u = static_cast<double>(m) / static_cast<double>(kBandSamples - 1);  // s / tau
-      const double beta = ph * (1.0 - 2.0 * u);
-      initial_band_[k][m] = initial_c(r * std::sin(beta), sec_.h - r * std::cos(beta));
+  auto fill_initial_bands = [&] {
+    initial_band_.assign(nb_, std::vector<double>(kBandSamples));
+    for (std::size_t k = 0; k < nb_; ++k) {
+      const double xe = xi_c_[outflow_column(k)], r = interface_radius(xe), ph = half_angle(xe);
+      for (std::size_t m = 0; m < kBandSamples; ++m) {
+        const double u = static_cast<double>(m) / static_cast<double>(kBandSamples - 1);  // s / tau
+        const double beta = ph * (1.0 - 2.0 * u);
+        initial_band_[k][m] = initial_c(r * std::sin(beta), sec_.h - r * std::cos(beta));
+      }
     }
-  }
+  };
+  fill_initial_bands();
 
   build_samples();
 
@@ -275,6 +278,40 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
   for (std::size_t i = 0; i < nx_; ++i)
     for (std::size_t j = 0; j < ny_; ++j) weights_[cell(i, j)] = cell_measure_[i] * sec_.L;  // m^2 per unit drum length
   for (std::size_t k = 0; k < nb_; ++k) weights_[n_layer_ + k] = Q_[k] * tau_[k] * sec_.L;
+  if (initial_state_ != "mixed") {
+    // The split above gives species 1 the area fraction c0 of the geometric section, but the
+    // model's bed volume (the delay line: Q tau per band) differs from the geometric bed area by
+    // O(delta0/L). Re-place the split so that the model's own mean concentration is c0: every
+    // start then carries the same mass, and so reaches the same steady state.
+    auto model_mean = [&](double split) {
+      split_ = split;
+      fill_initial_bands();
+      const auto c = initial_state();
+      long double m = 0.0L, w = 0.0L;
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        m += static_cast<long double>(weights_[i]) * c[i];
+        w += weights_[i];
+      }
+      return static_cast<double>(m / w) - mix_.c0;
+    };
+    const double geometric = split_, span = 0.2 * sec_.R;
+    double lo = geometric - span, hi = geometric + span;
+    double f_lo = model_mean(lo), f_hi = model_mean(hi);
+    if (f_lo * f_hi < 0.0) {
+      for (int it = 0; it < 50; ++it) {
+        const double mid = 0.5 * (lo + hi), f = model_mean(mid);
+        if ((f < 0.0) == (f_lo < 0.0)) {
+          lo = mid;
+          f_lo = f;
+        } else {
+          hi = mid;
+        }
+      }
+      model_mean(std::abs(f_lo) < std::abs(model_mean(hi)) ? lo : hi);
+    } else {
+      model_mean(geometric);
+    }
+  }
   const auto c_init = initial_state();
   for (std::size_t i = 0; i < size(); ++i) initial_mass_ += static_cast<long double>(weights_[i]) * c_init[i];
   sx_.resize(n_layer_);

@@ -353,3 +353,21 @@ TEST(TumblerSteady, DensityAndSizeRatioExtremesStayBoundedAndConservative) {
     EXPECT_GT(r.IS_final, 0.0) << label;
   }
 }
+
+TEST(TumblerSteady, SteadyStateDoesNotDependOnTheStart) {
+  // Mixed, segregated and inverted starts carry the same mass (the split is placed on the model's
+  // own volumes, not the geometric ones), so they must reach the same steady state. Before that
+  // fix the starts differed by 0.4 % in IS. What is left is the 8 x 8 sub-sampling of the
+  // initial cell averages: the split can only match c0 to ~1/(64 cells).
+  std::vector<double> IS;
+  for (const char* start : {"mixed", "segregated", "inverted"}) {
+    auto L = load_main({std::string("initial.state=") + start, "numerics.cells_along=40", "numerics.cells_across=16",
+                        "numerics.steady_tol=1e-8"});
+    const auto r = run_continuum(*L->problem, L->numerics);
+    ASSERT_TRUE(r.newton.converged) << start << ": " << r.newton.message;
+    IS.push_back(r.IS_steady);
+  }
+  std::printf("steady IS from mixed %.6f, segregated %.6f, inverted %.6f\n", IS[0], IS[1], IS[2]);
+  EXPECT_NEAR(IS[1], IS[0], 2e-4 * IS[0]);
+  EXPECT_NEAR(IS[2], IS[0], 2e-4 * IS[0]);
+}
