@@ -13,6 +13,7 @@ foreach(sub closures dem dem_scenes continuum fit)
     add_subdirectory(${sub})
   endif()
 endforeach()
+add_subdirectory(regression)  # steady IS against stored DEM references (validation/tumbler_dem)
 
 # Case names must resolve after `cmake --install`, from the installed share/segflow/cases.
 add_test(NAME install_tree_resolves_named_cases
