@@ -13,16 +13,20 @@
 //    (0.00085 for the recorded run). 3 SE covers the sampling error of the stored DEM mean.
 //  - Delta_0 is the model discrepancy measured when this test was last re-recorded (continuum at
 //    commit 4a12d34, after the fix that makes the tumbler's steady state independent of the start;
-//    DEM reference below): IS_continuum - IS_DEM = 0.38575 - 0.37481 = +0.01094 (+2.9 %).
-//    It is recorded here, not recomputed from the files, so that the test fails if EITHER side
-//    drifts: a new continuum result, or a regenerated DEM reference, that moves the difference by
-//    more than 3 SE_DEM (+-0.0025) beyond |Delta_0| fails.
-//  History (NOTES.md): first recorded as 0.37514 - 0.37481 = +0.00033 from the DEM's segregated
-//  start, when the continuum's steady IS still depended on the start (0.3751 segregated, 0.3857
-//  mixed) because a segregated start carried a slightly different mass. With that fixed every
-//  start gives 0.38575 (the mixed value), so the earlier close agreement was fortuitous. A
-//  deliberate change of the continuum numerics that moves the IS by more than ~0.0025 must
-//  re-measure Delta_0 and say so in NOTES.md.
+//    DEM reference below): IS_continuum - IS_DEM = 0.38575 - 0.37481 = +0.01094 (+2.9 %, 13 DEM
+//    SE; normalised 0.77150 - 0.75007 = +0.0214). It is recorded here, not recomputed from the files.
+//  The first assertion (the card's comparison) fails when the agreement with the DEM gets worse
+//  than it is now by more than the DEM's resolution, whichever side moved. The second is the drift
+//  guard: the discrepancy itself must stay within 3 SE_DEM of Delta_0, so a change of either side
+//  in either direction (also towards the other) by more than ~0.0025 fails. A deliberate change
+//  must re-measure Delta_0 here and say so in NOTES.md; the failure messages say which side moved.
+//  Delta_0 is a model discrepancy, not noise: the continuum's grid error at 60 x 24 (0.002-0.003,
+//  grid-converged ~0.389, so the discrepancy grows with the grid), its sensitivity to the DEM-
+//  measured shear rate (< 0.002) and the DEM's run-to-run spread (0.0026 over 3 runs) are all well
+//  below it (NOTES.md).
+//  History: first recorded as 0.37514 - 0.37481 = +0.00033 from the DEM's segregated start, when a
+//  segregated continuum start still carried a slightly different mass (0.3751 segregated, 0.3857
+//  mixed); with that fixed every start gives 0.38575, so that close agreement was fortuitous.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -45,8 +49,9 @@ const std::string kReference = std::string(SEGFLOW_SOURCE_DIR) + "/validation/tu
 constexpr double kRecordedContinuumIS = 0.38575;
 constexpr double kRecordedDemIS = 0.37481;
 constexpr double kRecordedDelta = kRecordedContinuumIS - kRecordedDemIS;
-constexpr double kRecordedContinuumISn = 0.77149;  // normalised, same runs
+constexpr double kRecordedContinuumISn = 0.77150;  // normalised, same runs
 constexpr double kRecordedDemISn = 0.75007;
+constexpr double kRecordedDeltaN = kRecordedContinuumISn - kRecordedDemISn;
 
 nlohmann::json read_reference() {
   std::ifstream f(kReference);
@@ -101,7 +106,8 @@ TEST(TumblerDemRegression, ContinuumSteadyISMatchesDem) {
   EXPECT_EQ(c.real("species2.rho"), dc.at("species2").at("rho").get<double>());
   EXPECT_EQ(c.real("species1.d"), d);
   EXPECT_NEAR(c.real("mixture.c0"), 1.0 - dc.at("tumbler").at("species2_fraction").get<double>(), 1e-12);
-  EXPECT_EQ(c.str("initial.state"), dc.at("tumbler").at("initial").get<std::string>());
+  // The start is not matched: the steady IS does not depend on it (DEM: 0.3748 segregated,
+  // 0.3742 mixed; continuum: the same to 5e-6), and the mixed start solves 5x faster.
 
   const auto r = run_continuum(*L->problem, L->numerics);
   ASSERT_TRUE(r.newton.converged) << r.newton.message << "; path: " << r.path;
@@ -111,7 +117,7 @@ TEST(TumblerDemRegression, ContinuumSteadyISMatchesDem) {
 
   const double IS_c = r.IS_steady, ISn_c = r.IS_steady_normalized;
   const double tol = std::abs(kRecordedDelta) + 3.0 * se_dem;
-  const double tol_n = std::abs(kRecordedContinuumISn - kRecordedDemISn) + 3.0 * sen_dem;
+  const double tol_n = std::abs(kRecordedDeltaN) + 3.0 * sen_dem;
   std::printf("steady IS: continuum %.5f (recorded %.5f), DEM %.5f +- %.5f (recorded %.5f); difference %+.5f, "
               "tolerance %.5f\nnormalised: continuum %.5f, DEM %.5f +- %.5f; difference %+.5f, tolerance %.5f\n",
               IS_c, kRecordedContinuumIS, IS_dem, se_dem, kRecordedDemIS, IS_c - IS_dem, tol, ISn_c, ISn_dem,
@@ -129,4 +135,10 @@ TEST(TumblerDemRegression, ContinuumSteadyISMatchesDem) {
       << IS_dem - kRecordedDemIS << " (DEM SE " << se_dem << ")";
   EXPECT_LE(std::abs(ISn_c - ISn_dem), tol_n)
       << "continuum moved by " << ISn_c - kRecordedContinuumISn << ", DEM reference by " << ISn_dem - kRecordedDemISn;
+  // Drift guard: the discrepancy is still the recorded one, to the DEM's resolution.
+  EXPECT_LE(std::abs((IS_c - IS_dem) - kRecordedDelta), 3.0 * se_dem)
+      << "discrepancy " << IS_c - IS_dem << " instead of the recorded " << kRecordedDelta << ": continuum moved by "
+      << IS_c - kRecordedContinuumIS << ", DEM reference by " << IS_dem - kRecordedDemIS;
+  EXPECT_LE(std::abs((ISn_c - ISn_dem) - kRecordedDeltaN), 3.0 * sen_dem)
+      << "normalised discrepancy " << ISn_c - ISn_dem << " instead of the recorded " << kRecordedDeltaN;
 }
