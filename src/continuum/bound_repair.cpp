@@ -29,8 +29,7 @@ RepairReport repair_bounds(std::vector<double>& c, const std::vector<double>& w,
                            double tolerance) {
   RepairReport rep;
   const std::size_t n = c.size();
-  std::vector<long> all(n);
-  for (std::size_t i = 0; i < n; ++i) all[i] = static_cast<long>(i);
+  std::vector<long> all;  // built only if a stencil cannot absorb a violation (this runs every CVODE step)
   for (std::size_t i = 0; i < n; ++i) {
     const double over = c[i] - 1.0, under = -c[i];
     if (over <= tolerance && under <= tolerance) continue;
@@ -43,7 +42,11 @@ RepairReport repair_bounds(std::vector<double>& c, const std::vector<double>& w,
     const double amount = w[i] * (over > 0 ? over : under);
     c[i] = over > 0 ? 1.0 : 0.0;
     const double rest = spread(c, w, nb, amount, sign);
-    if (rest > 0.0) spread(c, w, all, rest, sign);
+    if (rest > 0.0) {
+      if (all.empty())
+        for (std::size_t j = 0; j < n; ++j) all.push_back(static_cast<long>(j));
+      spread(c, w, all, rest, sign);
+    }
   }
   return rep;
 }

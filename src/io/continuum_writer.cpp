@@ -22,6 +22,21 @@ nlohmann::json solver_stats_json(const SolverStats& s) {
 }
 
 namespace {
+// The statistics of one CVODE run as attributes of `group` (same names as solver_stats_json).
+void write_solver_stats(Hdf5File& f, const std::string& group, const SolverStats& s) {
+  f.attr(group, "steps", s.steps);
+  f.attr(group, "rhs_evals", s.rhs_evals);
+  f.attr(group, "rhs_evals_jacobian", s.rhs_evals_jacobian);
+  f.attr(group, "jac_evals", s.jac_evals);
+  f.attr(group, "linear_setups", s.linear_setups);
+  f.attr(group, "nonlinear_iters", s.nonlinear_iters);
+  f.attr(group, "nonlinear_conv_fails", s.nonlinear_conv_fails);
+  f.attr(group, "error_test_fails", s.error_test_fails);
+  f.attr(group, "restarts", s.restarts);
+  f.attr(group, "projections", s.projections);
+  f.attr(group, "method", s.method);
+}
+
 std::vector<std::string> all_warnings(const LoadedCase& L, const ContinuumResult& r) {
   std::vector<std::string> w = L.warnings;
   w.insert(w.end(), r.warnings.begin(), r.warnings.end());
@@ -95,24 +110,8 @@ void write_continuum_h5(const std::string& path, const LoadedCase& L, const Cont
   f.attr("/", "max_bound_violation_repaired", r.max_bound_violation);
   f.attr("/", "path", r.path);
   f.attr("/", "wall_s", r.wall_s);
-  f.attr("/solver", "steps", r.stats.steps);
-  f.attr("/solver", "rhs_evals", r.stats.rhs_evals);
-  f.attr("/solver", "rhs_evals_jacobian", r.stats.rhs_evals_jacobian);
-  f.attr("/solver", "jac_evals", r.stats.jac_evals);
-  f.attr("/solver", "linear_setups", r.stats.linear_setups);
-  f.attr("/solver", "nonlinear_iters", r.stats.nonlinear_iters);
-  f.attr("/solver", "nonlinear_conv_fails", r.stats.nonlinear_conv_fails);
-  f.attr("/solver", "error_test_fails", r.stats.error_test_fails);
-  f.attr("/solver", "restarts", r.stats.restarts);
-  f.attr("/solver", "projections", r.stats.projections);
-  f.attr("/solver", "method", r.stats.method);
-  if (r.pseudo.steps > 0) {
-    f.attr("/solver/pseudo_transient", "steps", r.pseudo.steps);
-    f.attr("/solver/pseudo_transient", "rhs_evals", r.pseudo.rhs_evals);
-    f.attr("/solver/pseudo_transient", "jac_evals", r.pseudo.jac_evals);
-    f.attr("/solver/pseudo_transient", "error_test_fails", r.pseudo.error_test_fails);
-    f.attr("/solver/pseudo_transient", "nonlinear_conv_fails", r.pseudo.nonlinear_conv_fails);
-  }
+  write_solver_stats(f, "/solver", r.stats);
+  if (r.pseudo.steps > 0) write_solver_stats(f, "/solver/pseudo_transient", r.pseudo);
   if (r.newton.attempted) {
     f.attr("/solver/newton", "converged", static_cast<long>(r.newton.converged));
     f.attr("/solver/newton", "iters", r.newton.iters);
