@@ -34,8 +34,11 @@ void declare_tumbler_keys(Schema& s) {
   s.add(real_key("flow.shear_rate", "1/s", std::nullopt, 0.0, 1e5, "layer shear rate; unset: Eq. 3-3 from the angles", true));
   s.add(real_key("flow.M", "-", 1.36, 0.0, 100.0, "constant M of Eq. 3-3 (Chou & Lee)", true));
   s.add(real_key("flow.packing_fraction", "-", 0.55, 0.3, 0.74, "solid fraction for the lithostatic layer pressure"));
-  s.add(int_key("numerics.cells_along", 60, 4, 100000, "layer cells along the surface (xi = x/L); even, so each bottom face is inflow or outflow"));
-  s.add(int_key("numerics.cells_across", 24, 2, 100000, "layer cells across the layer (eta = y/delta)"));
+  s.add(int_key("numerics.cells_along", 56, 4, 100000,
+                "layer columns along the surface (equal widths in xi = x/L); a multiple of 2 x cells_across, so that every "
+                "streamtube meets the layer bottom at a column face"));
+  s.add(int_key("numerics.cells_across", 28, 2, 100000,
+                "streamtubes across the layer (cells across it at xi = 0, of equal thickness there)"));
   s.add(int_key("numerics.history_per_revolution", 50, 4, 1000000,
                 "largest step = one revolution / this; sets how finely the bed's delay history is sampled in time"));
   s.add_table_doc("output", "What is measured and written.");
@@ -46,12 +49,16 @@ void declare_tumbler_keys(Schema& s) {
                    "halves (species 1 upstream of a normal to the surface)"));
 }
 
-// Integral of sqrt(1 - xi^2).
-double semicircle_integral(double xi) { return 0.5 * (xi * std::sqrt(std::max(0.0, 1.0 - xi * xi)) + std::asin(xi)); }
+// Reconstruction slope in the layer: monotonized central (van Leer 1977), TVD and less diffusive
+// than the van Leer slope of face_flux.hpp along the tubes and across them.
+// van Albada (1982): smooth where the data are monotone, so the steady Newton solve does not
+// meet the kinks of MC's min() (at MC's bound 2 fwd the upwind face state equals the downstream
+// cell and a tube's last cell decouples: an exactly singular Jacobian).
+inline double albada_slope(double back, double fwd) {
+  const double p = back * fwd;
+  return p > 0.0 ? p * (back + fwd) / (back * back + fwd * fwd) : 0.0;
+}
 
-// Reconstruction slope in the layer: monotonized central (van Leer 1977). TVD like the van Leer
-// slope of face_flux.hpp, but less diffusive across the streamlines, which cross the mapped grid
-// obliquely (pure transport over one revolution: IS change -6.4 % against -8.2 % at 40 x 16).
 inline double mc_slope(double back, double fwd) {
   if (back * fwd <= 0.0) return 0.0;
   const double m = std::min({2.0 * std::abs(back), 2.0 * std::abs(fwd), 0.5 * std::abs(back + fwd)});
@@ -94,39 +101,18 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
            "the flowing layer (delta0 = L sqrt(omega/gamma_dot) = " + fmt(delta0_) + " m) would be deeper than the fill (" +
                fmt(depth) + " m): lower the rotation rate, raise the shear rate or the fill");
 
-  const long nx = c.integer("numerics.cells_along");
-  if (nx % 2 != 0) c.fail("numerics.cells_along", "must be even (a bottom face may not straddle xi = 0), got " + std::to_string(nx));
+  const long nx = c.integer("numerics.cells_along"), ny = c.integer("numerics.cells_across");
+  if (nx % (2 * ny) != 0)
+    c.fail("numerics.cells_along",
+           "must be a multiple of 2 x numerics.cells_across = " + std::to_string(2 * ny) +
+               " (every streamtube must meet the layer bottom at a column face), got " + std::to_string(nx));
   nx_ = static_cast<std::size_t>(nx);
-  ny_ = static_cast<std::size_t>(c.integer("numerics.cells_across"));
+  ny_ = static_cast<std::size_t>(ny);
   nb_ = nx_ / 2;
-  n_layer_ = nx_ * ny_;
   max_step_ = (2.0 * M_PI / omega_) / static_cast<double>(c.integer("numerics.history_per_revolution"));
   initial_state_ = c.str("initial.state");
   layout_ = c.str("initial.layout");
-
-  // Mapped grid; xi faces exactly antisymmetric, so the mirror bottom faces carry equal flux.
-  xi_f_.resize(nx_ + 1);
-  for (std::size_t i = 0; i <= nx_; ++i) xi_f_[i] = (static_cast<double>(i) - static_cast<double>(nb_)) / static_cast<double>(nb_);
-  eta_f_.resize(ny_ + 1);
-  for (std::size_t j = 0; j <= ny_; ++j) eta_f_[j] = -(static_cast<double>(ny_) - static_cast<double>(j)) / static_cast<double>(ny_);
-  const double deta = 1.0 / static_cast<double>(ny_);
-  xi_c_.resize(nx_);
-  cell_measure_.resize(nx_);
-  inv_delta_int_.resize(nx_);
-  dxi_.resize(nx_);
-  for (std::size_t i = 0; i < nx_; ++i) {
-    const double a = xi_f_[i], b = xi_f_[i + 1];
-    xi_c_[i] = 0.5 * (a + b);
-    dxi_[i] = b - a;
-    cell_measure_[i] = delta0_ * (semicircle_integral(b) - semicircle_integral(a)) * deta;  // exact mapped area / L
-    inv_delta_int_[i] = (std::asin(b) - std::asin(a)) / delta0_;                            // exact integral of 1/delta dxi
-  }
-  U_.assign((nx_ + 1) * ny_, 0.0);
-  for (std::size_t i = 1; i < nx_; ++i)
-    for (std::size_t j = 0; j < ny_; ++j) U_[i * ny_ + j] = psi(xi_f_[i], eta_f_[j + 1]) - psi(xi_f_[i], eta_f_[j]);
-  V_.assign(nx_ * (ny_ + 1), 0.0);
-  for (std::size_t i = 0; i < nx_; ++i)
-    for (std::size_t j = 0; j < ny_; ++j) V_[i * (ny_ + 1) + j] = -(psi(xi_f_[i + 1], eta_f_[j]) - psi(xi_f_[i], eta_f_[j]));
+  build_grid();
 
   // Bed bands: outflow flux Q, true arc time tau at the face centre.
   Q_.resize(nb_);
@@ -134,8 +120,8 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
   r_face_.resize(nb_ + 1);
   phi_face_.resize(nb_ + 1);
   for (std::size_t k = 0; k < nb_; ++k) {
-    Q_[k] = V_[inflow_column(k) * (ny_ + 1)];
-    if (!(Q_[k] > 0.0) || Q_[k] != -V_[outflow_column(k) * (ny_ + 1)])
+    Q_[k] = Vb_[inflow_column(k)];
+    if (!(Q_[k] > 0.0) || Q_[k] != -Vb_[outflow_column(k)])
       throw std::logic_error("tumbler: bottom fluxes are not mirror-symmetric");
     tau_[k] = 2.0 * half_angle(xi_c_[outflow_column(k)]) / omega_;
   }
@@ -152,26 +138,27 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
     tab_rmax_[m] = m == 0 ? tab_r_[m] : std::max(tab_rmax_[m - 1], tab_r_[m]);
   }
 
-  // Closure and diffusion on the eta faces; lithostatic P(y) and local I(y) (§2.2).
-  face_state_.resize(nx_ * (ny_ + 1));
+  // Closure and diffusion on the faces across the layer; lithostatic P(y) and local I(y) (§2.2),
+  // evaluated where the face crosses the column centre.
+  face_state_.resize(n_layer_ + nx_);
   w_face_.assign(face_state_.size(), 0.0);
   D_face_.assign(face_state_.size(), 0.0);
   std::set<std::string> validity;
   I_min_ = INFINITY;
   I_max_ = -INFINITY;
   for (std::size_t i = 0; i < nx_; ++i)
-    for (std::size_t j = 0; j <= ny_; ++j) {
-      FlowState& s = face_state_[i * (ny_ + 1) + j];
-      const double depth_y = -delta(xi_c_[i]) * eta_f_[j];
+    for (std::size_t j = 0; j <= ncol_[i]; ++j) {
+      FlowState& s = face_state_[vface(i, j)];
+      const double depth_y = j == 0 ? delta(xi_c_[i]) : -streamline_y(xi_c_[i], s_f_[ncol_[i] - j]);
       s.c = mix_.c0;
       s.shear_rate = gdot_;
       s.pressure = phi_pack_ * rho_ * g_n * std::max(depth_y, 0.5 * d_);
       s.inertia = gdot_ * d_ * std::sqrt(rho_ / s.pressure);
       s.g_n = g_n;
       s.tan_theta = std::tan(theta_);
-      if (j == 0 || j == ny_) continue;  // no segregation or diffusion through the surface or the layer bottom
-      w_face_[i * (ny_ + 1) + j] = closure_->w_s(s);
-      D_face_[i * (ny_ + 1) + j] = diffusion_->D(s);
+      if (j == 0 || j == ncol_[i]) continue;  // no segregation or diffusion through the surface or the layer bottom
+      w_face_[vface(i, j)] = closure_->w_s(s);
+      D_face_[vface(i, j)] = diffusion_->D(s);
       for (auto& w : closure_->validity_warnings(s)) validity.insert(w);
       I_min_ = std::min(I_min_, s.inertia);
       I_max_ = std::max(I_max_, s.inertia);
@@ -180,7 +167,7 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
   c_dep_closure_ = closure_->depends_on_c();
   c_dep_diffusion_ = diffusion_->depends_on_c();
   {
-    const std::size_t mid = (nb_)*(ny_ + 1) + ny_ / 2;
+    const std::size_t mid = vface(nb_, ncol_[nb_] / 2);
     const double w = w_face_[mid], D = D_face_[mid];
     Pe_ = D > 0 ? w * delta0_ / D : INFINITY;
     if (w == 0.0 && D == 0.0) warnings_.push_back("w_s = 0 and D = 0: the layer only advects (pure transport)");
@@ -275,8 +262,7 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
   build_samples();
 
   weights_.resize(size());
-  for (std::size_t i = 0; i < nx_; ++i)
-    for (std::size_t j = 0; j < ny_; ++j) weights_[cell(i, j)] = cell_measure_[i] * sec_.L;  // m^2 per unit drum length
+  for (std::size_t n = 0; n < n_layer_; ++n) weights_[n] = cell_measure_[n] * sec_.L;  // m^2 per unit drum length
   for (std::size_t k = 0; k < nb_; ++k) weights_[n_layer_ + k] = Q_[k] * tau_[k] * sec_.L;
   if (initial_state_ != "mixed") {
     // The split above gives species 1 the area fraction c0 of the geometric section, but the
@@ -316,15 +302,125 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
   for (std::size_t i = 0; i < size(); ++i) initial_mass_ += static_cast<long double>(weights_[i]) * c_init[i];
   sx_.resize(n_layer_);
   sy_.resize(n_layer_);
-  fx_.resize((nx_ + 1) * ny_);
-  fy_.resize(nx_ * (ny_ + 1));
+  fx_.resize(U_.size());
+  fy_.resize(n_layer_ + nx_);
   cin_.resize(nb_);
 }
 
 double TumblerProblem::delta(double xi) const { return delta0_ * std::sqrt(std::max(0.0, 1.0 - xi * xi)); }
 
-double TumblerProblem::psi(double xi, double eta) const {
-  return omega_ * sec_.L * (1.0 - xi * xi) * (eta + 0.5 * eta * eta);
+double TumblerProblem::stream_s(double xi, double y) const {
+  const double u = (y + delta(xi)) / delta0_;
+  return (1.0 - xi * xi) - u * u;
+}
+
+double TumblerProblem::streamline_y(double xi, double s) const {
+  return -delta(xi) + delta0_ * std::sqrt(std::max(0.0, 1.0 - xi * xi - s));
+}
+
+double TumblerProblem::lower_s(std::size_t i, std::size_t j) const { return s_f_[tube(i, j) + 1]; }
+
+void TumblerProblem::build_grid() {
+  const std::size_t M = ny_, r = nb_ / M;  // r columns per tube crossing
+  xi_f_.resize(nx_ + 1);
+  for (std::size_t i = 0; i <= nx_; ++i) xi_f_[i] = (static_cast<double>(i) - static_cast<double>(nb_)) / static_cast<double>(nb_);
+  xi_c_.resize(nx_);
+  dxi_.resize(nx_);
+  for (std::size_t i = 0; i < nx_; ++i) {
+    xi_c_[i] = 0.5 * (xi_f_[i] + xi_f_[i + 1]);
+    dxi_[i] = xi_f_[i + 1] - xi_f_[i];
+  }
+  s_f_.resize(M + 1);
+  for (std::size_t t = 0; t <= M; ++t) {
+    const double u = 1.0 - static_cast<double>(t) / static_cast<double>(M);
+    s_f_[t] = 1.0 - u * u;
+  }
+  // Column face i at |xi| = q / nb: the layer bottom there is s_b = 1 - xi^2, which is exactly
+  // s_{M - q/r} when the face is a crossing. Tubes present at the face: t r < nb - q.
+  auto q_of = [&](std::size_t i) { return i <= nb_ ? nb_ - i : i - nb_; };
+  auto s_bottom = [&](std::size_t i) {
+    const std::size_t q = q_of(i);
+    if (q % r == 0) return s_f_[M - q / r];
+    const double x = static_cast<double>(q) / static_cast<double>(nb_);
+    return 1.0 - x * x;
+  };
+  auto tubes_at_face = [&](std::size_t i) { return (nb_ - q_of(i) + r - 1) / r; };
+  ncol_.resize(nx_);
+  off_.resize(nx_ + 1);
+  off_[0] = 0;
+  for (std::size_t i = 0; i < nx_; ++i) {
+    ncol_[i] = std::max(tubes_at_face(i), tubes_at_face(i + 1));  // the inner face has the most
+    off_[i + 1] = off_[i] + ncol_[i];
+  }
+  n_layer_ = off_[nx_];
+  cell_col_.resize(n_layer_);
+  for (std::size_t i = 0; i < nx_; ++i)
+    for (std::size_t j = 0; j < ncol_[i]; ++j) cell_col_[cell(i, j)] = i;
+
+  // Exact areas: the region between two streamlines is the difference of two clipped
+  // semicircle integrals, delta0 L int sqrt(max(0, a^2 - xi^2)) dxi with a^2 = 1 - s.
+  auto clipped = [](double lo, double hi, double a2) {
+    if (!(a2 > 0.0)) return 0.0;
+    const double a = std::sqrt(a2);
+    lo = std::max(lo, -a);
+    hi = std::min(hi, a);
+    if (!(hi > lo)) return 0.0;
+    auto F = [&](double x) { return 0.5 * (x * std::sqrt(std::max(0.0, a2 - x * x)) + a2 * std::asin(std::clamp(x / a, -1.0, 1.0))); };
+    return F(hi) - F(lo);
+  };
+  cell_measure_.resize(n_layer_);
+  for (std::size_t i = 0; i < nx_; ++i)
+    for (std::size_t j = 0; j < ncol_[i]; ++j) {
+      const std::size_t t = tube(i, j);
+      cell_measure_[cell(i, j)] =
+          delta0_ * (clipped(xi_f_[i], xi_f_[i + 1], 1.0 - s_f_[t]) - clipped(xi_f_[i], xi_f_[i + 1], 1.0 - s_f_[t + 1]));
+      if (!(cell_measure_[cell(i, j)] > 0.0)) throw std::logic_error("tumbler: empty streamtube cell");
+    }
+
+  // Column faces: psi flux of tube t through face i is (omega L / 2) (min(s_{t+1}, s_b) - s_t).
+  U_.clear();
+  xf_up_.clear();
+  xf_dn_.clear();
+  left_face_.assign(n_layer_, kNone);
+  right_face_.assign(n_layer_, kNone);
+  up_cell_.assign(n_layer_, kNone);
+  dn_cell_.assign(n_layer_, kNone);
+  const double k_psi = 0.5 * omega_ * sec_.L;
+  for (std::size_t i = 1; i < nx_; ++i) {
+    const std::size_t m = tubes_at_face(i);
+    if (m > std::min(ncol_[i - 1], ncol_[i])) throw std::logic_error("tumbler: streamtube face without two cells");
+    const double sb = s_bottom(i);
+    for (std::size_t t = 0; t < m; ++t) {
+      const std::size_t up = cell(i - 1, ncol_[i - 1] - 1 - t), dn = cell(i, ncol_[i] - 1 - t);
+      const std::size_t f = U_.size();
+      U_.push_back(k_psi * (std::min(s_f_[t + 1], sb) - s_f_[t]));
+      xf_up_.push_back(up);
+      xf_dn_.push_back(dn);
+      right_face_[up] = left_face_[dn] = f;
+      dn_cell_[up] = dn;
+      up_cell_[dn] = up;
+    }
+  }
+  // Bottom of column i: psi flux up into the cut cell, (omega L / 2) (s_b(xi_{i+1}) - s_b(xi_i)).
+  Vb_.resize(nx_);
+  for (std::size_t i = 0; i < nx_; ++i) Vb_[i] = k_psi * (s_bottom(i + 1) - s_bottom(i));
+
+  // Diffusion across face j of column i: D int dxi / dy(xi), dy the distance between the
+  // centres of the two cells at the same xi (Gauss-Legendre, 4 points).
+  static const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+  static const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  K_face_.assign(n_layer_ + nx_, 0.0);
+  for (std::size_t i = 0; i < nx_; ++i)
+    for (std::size_t j = 1; j < ncol_[i]; ++j) {
+      const double s_above = s_f_[tube(i, j)], s_below = lower_s(i, j - 1);
+      double K = 0.0;
+      for (int g = 0; g < 4; ++g) {
+        const double xi = xi_c_[i] + 0.5 * dxi_[i] * gx[g];
+        const double dy = 0.5 * (streamline_y(xi, s_above) - streamline_y(xi, s_below));
+        K += 0.5 * dxi_[i] * gw[g] / dy;
+      }
+      K_face_[vface(i, j)] = K;
+    }
 }
 
 double TumblerProblem::interface_radius(double xi) const { return std::hypot(sec_.L * xi, delta(xi) + sec_.h); }
@@ -362,11 +458,13 @@ TumblerProblem::Source TumblerProblem::locate(double x, double y) const {
   if (std::abs(x) < sec_.L) {
     const double xi = x / sec_.L, dl = delta(xi);
     if (y >= -dl && dl > 0.0) {
-      const double eta = y / dl;
       const auto i = static_cast<std::size_t>(std::clamp((xi + 1.0) * static_cast<double>(nb_), 0.0, static_cast<double>(nx_ - 1)));
-      const auto j = static_cast<std::size_t>(std::clamp((eta + 1.0) * static_cast<double>(ny_), 0.0, static_cast<double>(ny_ - 1)));
+      // s_t = 1 - (1 - t/M)^2 inverts to t = M (1 - sqrt(1 - s)).
+      const double s = std::clamp(stream_s(xi, y), 0.0, 1.0);
+      const double tf = static_cast<double>(ny_) * (1.0 - std::sqrt(1.0 - s));
+      const auto t = std::min(ncol_[i] - 1, static_cast<std::size_t>(std::max(0.0, tf)));
       src.kind = Source::Layer;
-      src.cell = cell(i, j);
+      src.cell = cell(i, ncol_[i] - 1 - t);
       return src;
     }
   }
@@ -476,19 +574,20 @@ void TumblerProblem::build_samples() {
 std::vector<double> TumblerProblem::initial_state() const {
   std::vector<double> c(size(), mix_.c0);
   if (initial_state_ != "mixed") {
+    // Area-weighted cell averages: at each xi sample, points spread over the cell's height.
     const int m = kCellSubsamples;
     for (std::size_t i = 0; i < nx_; ++i)
-      for (std::size_t j = 0; j < ny_; ++j) {
+      for (std::size_t j = 0; j < ncol_[i]; ++j) {
         double sum = 0.0, wsum = 0.0;
         for (int a = 0; a < m; ++a) {
-          const double xi = xi_f_[i] + (a + 0.5) / m * dxi_[i], dl = delta(xi);
-          for (int b = 0; b < m; ++b) {
-            const double eta = eta_f_[j] + (b + 0.5) / m / static_cast<double>(ny_);
-            sum += dl * initial_c(xi * sec_.L, eta * dl);  // Jacobian L delta
-            wsum += dl;
-          }
+          const double xi = xi_f_[i] + (a + 0.5) / m * dxi_[i];
+          const double y_top = streamline_y(xi, s_f_[tube(i, j)]), y_bot = streamline_y(xi, lower_s(i, j));
+          const double h = y_top - y_bot;
+          if (!(h > 0.0)) continue;
+          for (int b = 0; b < m; ++b) sum += h * initial_c(xi * sec_.L, y_bot + (b + 0.5) / m * h);
+          wsum += m * h;
         }
-        c[cell(i, j)] = sum / wsum;
+        c[cell(i, j)] = wsum > 0.0 ? sum / wsum : mix_.c0;
       }
   }
   for (std::size_t k = 0; k < nb_; ++k) {  // band means of the initial bed (trapezoid in s)
@@ -536,46 +635,45 @@ void TumblerProblem::adopt_steady_state(double t, const double* c) {
 }
 
 void TumblerProblem::evaluate(double t, const double* c, double* dcdt, bool steady) {
-  const double deta = 1.0 / static_cast<double>(ny_);
-  for (std::size_t i = 0; i < nx_; ++i)
-    for (std::size_t j = 0; j < ny_; ++j) {
-      const std::size_t n = cell(i, j);
-      sx_[n] = (i == 0 || i + 1 == nx_) ? 0.0 : mc_slope(c[n] - c[n - ny_], c[n + ny_] - c[n]);
-      sy_[n] = (j == 0 || j + 1 == ny_) ? 0.0 : mc_slope(c[n] - c[n - 1], c[n + 1] - c[n]);
-    }
-  for (std::size_t k = 0; k < nb_; ++k) cin_[k] = steady ? c[cell(outflow_column(k), 0)] : bed_value(k, t - tau_[k], t, c);
-  // xi faces: psi flux is >= 0 (downstream), upwind from the low-xi side.
-  for (std::size_t i = 1; i < nx_; ++i)
-    for (std::size_t j = 0; j < ny_; ++j) {
-      const std::size_t up = cell(i - 1, j);
-      fx_[i * ny_ + j] = U_[i * ny_ + j] * (c[up] + 0.5 * sx_[up]);
-    }
-  for (std::size_t j = 0; j < ny_; ++j) fx_[j] = fx_[nx_ * ny_ + j] = 0.0;  // ends: psi = 0
+  for (std::size_t n = 0; n < n_layer_; ++n) {
+    const std::size_t up = up_cell_[n], dn = dn_cell_[n];
+    sx_[n] = (up == kNone || dn == kNone) ? 0.0 : albada_slope(c[n] - c[up], c[dn] - c[n]);
+  }
   for (std::size_t i = 0; i < nx_; ++i) {
-    const std::size_t f0 = i * (ny_ + 1);
-    // Bottom: advective exchange with the bed only.
-    const double Vb = V_[f0];
-    fy_[f0] = Vb > 0.0 ? Vb * cin_[nb_ - 1 - i] : Vb * c[cell(i, 0)];
-    fy_[f0 + ny_] = 0.0;  // free surface: no flux of any kind
-    for (std::size_t j = 1; j < ny_; ++j) {
-      const std::size_t lo = cell(i, j - 1), hi = cell(i, j);
+    const std::size_t n0 = off_[i], nc = ncol_[i];
+    sy_[n0] = sy_[n0 + nc - 1] = 0.0;
+    for (std::size_t j = 1; j + 1 < nc; ++j) sy_[n0 + j] = mc_slope(c[n0 + j] - c[n0 + j - 1], c[n0 + j + 1] - c[n0 + j]);
+  }
+  for (std::size_t k = 0; k < nb_; ++k) cin_[k] = steady ? c[cell(outflow_column(k), 0)] : bed_value(k, t - tau_[k], t, c);
+  // Column faces: along a tube only, upwind (the layer flows in +x).
+  for (std::size_t f = 0; f < U_.size(); ++f) {
+    const std::size_t up = xf_up_[f];
+    fx_[f] = U_[f] * (c[up] + 0.5 * sx_[up]);
+  }
+  // Faces across the layer: streamlines, so no advection; segregation and diffusion only.
+  for (std::size_t i = 0; i < nx_; ++i) {
+    const std::size_t n0 = off_[i], nc = ncol_[i], f0 = vface(i, 0);
+    const double Vb = Vb_[i];  // bottom: advective exchange with the bed only
+    fy_[f0] = Vb > 0.0 ? Vb * cin_[nb_ - 1 - i] : Vb * c[n0];
+    fy_[f0 + nc] = 0.0;  // free surface: no flux of any kind
+    for (std::size_t j = 1; j < nc; ++j) {
+      const std::size_t lo = n0 + j - 1, hi = n0 + j;
       const double cL = c[lo] + 0.5 * sy_[lo], cR = c[hi] - 0.5 * sy_[hi];
-      const double V = V_[f0 + j];
       double w = w_face_[f0 + j], D = D_face_[f0 + j];
       if (c_dep_closure_ || c_dep_diffusion_) {
-        FlowState s = face_state_[f0 + j];
-        s.c = clip01(0.5 * (cL + cR));
-        if (c_dep_closure_) w = closure_->w_s(s);
-        if (c_dep_diffusion_) D = diffusion_->D(s);
+        FlowState st = face_state_[f0 + j];
+        st.c = clip01(0.5 * (cL + cR));
+        if (c_dep_closure_) w = closure_->w_s(st);
+        if (c_dep_diffusion_) D = diffusion_->D(st);
       }
-      fy_[f0 + j] = (V > 0.0 ? V * cL : V * cR) + dxi_[i] * godunov_segregation_flux(cL, cR, w) -
-                    D * inv_delta_int_[i] * (c[hi] - c[lo]) / deta;
+      fy_[f0 + j] = dxi_[i] * godunov_segregation_flux(cL, cR, w) - D * K_face_[f0 + j] * (c[hi] - c[lo]);
     }
   }
   for (std::size_t i = 0; i < nx_; ++i)
-    for (std::size_t j = 0; j < ny_; ++j) {
-      const double div = fx_[(i + 1) * ny_ + j] - fx_[i * ny_ + j] + fy_[i * (ny_ + 1) + j + 1] - fy_[i * (ny_ + 1) + j];
-      dcdt[cell(i, j)] = -div / cell_measure_[i];
+    for (std::size_t j = 0; j < ncol_[i]; ++j) {
+      const std::size_t n = cell(i, j), lf = left_face_[n], rf = right_face_[n];
+      const double div = (rf == kNone ? 0.0 : fx_[rf]) - (lf == kNone ? 0.0 : fx_[lf]) + fy_[vface(i, j + 1)] - fy_[vface(i, j)];
+      dcdt[n] = -div / cell_measure_[n];
     }
   // Bed band means: (Q tau) db/dt = Q (c_out - c_in), so layer + bed is a linear invariant.
   // Steady limit: b = c_out, written as a rate so that every row has units of 1/s.
@@ -586,13 +684,17 @@ void TumblerProblem::evaluate(double t, const double* c, double* dcdt, bool stea
 SparsityPattern TumblerProblem::jacobian_pattern() const {
   std::vector<std::vector<long>> rows(size());
   for (std::size_t i = 0; i < nx_; ++i)
-    for (std::size_t j = 0; j < ny_; ++j) {
-      auto& r = rows[cell(i, j)];
-      for (long d = -2; d <= 2; ++d) {
-        const long ii = static_cast<long>(i) + d, jj = static_cast<long>(j) + d;
-        if (ii >= 0 && ii < static_cast<long>(nx_)) r.push_back(static_cast<long>(cell(static_cast<std::size_t>(ii), j)));
-        if (d != 0 && jj >= 0 && jj < static_cast<long>(ny_)) r.push_back(static_cast<long>(cell(i, static_cast<std::size_t>(jj))));
+    for (std::size_t j = 0; j < ncol_[i]; ++j) {
+      const std::size_t n = cell(i, j);
+      auto& r = rows[n];
+      r.push_back(static_cast<long>(n));
+      for (long d = -2; d <= 2; ++d) {  // MUSCL stencil across the layer
+        const long jj = static_cast<long>(j) + d;
+        if (d != 0 && jj >= 0 && jj < static_cast<long>(ncol_[i])) r.push_back(static_cast<long>(cell(i, static_cast<std::size_t>(jj))));
       }
+      // ... and along the tube, two cells each way.
+      for (std::size_t m = up_cell_[n], k = 0; m != kNone && k < 2; m = up_cell_[m], ++k) r.push_back(static_cast<long>(m));
+      for (std::size_t m = dn_cell_[n], k = 0; m != kNone && k < 2; m = dn_cell_[m], ++k) r.push_back(static_cast<long>(m));
     }
   for (std::size_t k = 0; k < nb_; ++k) {
     const auto out = static_cast<long>(cell(outflow_column(k), 0));
@@ -635,7 +737,7 @@ std::vector<double> TumblerProblem::boxes_from(double t, const double* c, bool s
 }
 
 nlohmann::json TumblerProblem::regime() const {
-  const std::size_t mid = nb_ * (ny_ + 1) + ny_ / 2;
+  const std::size_t mid = vface(nb_, ncol_[nb_] / 2);
   const double w = w_face_[mid], D = D_face_[mid];
   const double f_force = std::sqrt(omega_ * gdot_) / (2.0 * M_PI);  // Eq. 3-2
   nlohmann::json j = {{"I_min", I_min_},
@@ -662,6 +764,7 @@ nlohmann::json TumblerProblem::regime() const {
                       {"cells", n_layer_},
                       {"cells_along", nx_},
                       {"cells_across", ny_},
+                      {"grid", "streamtubes: column faces at xi = const, cell boundaries on streamlines"},
                       {"bed_bands", nb_},
                       {"max_step_s", max_step_}};
   if (w > 0.0) j["f_over_f_crit"] = d_ * std::sqrt(omega_ * gdot_) / (2.0 * M_PI * w);  // Eq. 3-4 with w_s at mid-layer
@@ -669,31 +772,40 @@ nlohmann::json TumblerProblem::regime() const {
 }
 
 void TumblerProblem::write_fields(Hdf5File& out, double t, const double* c) const {
+  // The streamtube grid as a structured (M + 1) x (nx + 1) node mesh, rows = streamlines
+  // s_M (bottom) .. s_0 (surface), clamped to the layer bottom: cells of tubes absent from a
+  // column collapse onto the bottom with zero area and carry NaN.
   const std::size_t rows = ny_ + 1, cols = nx_ + 1;
-  std::vector<double> X(rows * cols), Y(rows * cols), C(ny_ * nx_);
-  for (std::size_t j = 0; j <= ny_; ++j)
+  std::vector<double> X(rows * cols), Y(rows * cols), C(ny_ * nx_, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t r = 0; r <= ny_; ++r)
     for (std::size_t i = 0; i <= nx_; ++i) {
-      X[j * cols + i] = sec_.L * xi_f_[i];
-      Y[j * cols + i] = delta(xi_f_[i]) * eta_f_[j];
+      X[r * cols + i] = sec_.L * xi_f_[i];
+      Y[r * cols + i] = streamline_y(xi_f_[i], s_f_[ny_ - r]);
     }
-  for (std::size_t j = 0; j < ny_; ++j)
-    for (std::size_t i = 0; i < nx_; ++i) C[j * nx_ + i] = c[cell(i, j)];
-  out.write("/layer/xi_faces", xi_f_, "-", "mapped coordinate xi = x/L of the cell faces");
-  out.write("/layer/eta_faces", eta_f_, "-", "mapped coordinate eta = y/delta(x) of the cell faces");
-  out.write("/layer/x_nodes", X, rows, cols, "m", "x of the layer grid nodes (surface frame), rows = eta, cols = xi");
-  out.write("/layer/y_nodes", Y, rows, cols, "m", "y of the layer grid nodes (surface frame)");
-  out.write("/layer/c", C, ny_, nx_, "-", "volume fraction of species 1 in the layer cells (rows = eta, cols = xi)");
+  for (std::size_t i = 0; i < nx_; ++i)
+    for (std::size_t j = 0; j < ncol_[i]; ++j) C[(ny_ - 1 - tube(i, j)) * nx_ + i] = c[cell(i, j)];
+  std::vector<double> cells_per_column(ncol_.begin(), ncol_.end());
+  out.write("/layer/xi_faces", xi_f_, "-", "xi = x/L of the column faces");
+  out.write("/layer/streamlines_s", s_f_, "-",
+            "s_t of the streamlines bounding the tubes, s = (1 - xi^2) - ((y + delta)/delta0)^2 (0 at the surface)");
+  out.write("/layer/cells_per_column", cells_per_column, "-", "streamtube cells in each column (the lowest is cut by the layer bottom)");
+  out.write("/layer/x_nodes", X, rows, cols, "m", "x of the layer grid nodes (surface frame), rows = streamlines from the bottom, cols = xi");
+  out.write("/layer/y_nodes", Y, rows, cols, "m", "y of the layer grid nodes (surface frame), clamped to the layer bottom");
+  out.write("/layer/c", C, ny_, nx_, "-",
+            "volume fraction of species 1 in the layer cells (rows = tubes from the deepest, cols = columns; NaN: tube absent)");
+  out.write("/layer/c_cells", std::vector<double>(c, c + n_layer_), "-", "the layer state in solver order (column by column, bottom up)");
+  out.write("/layer/cell_area", std::vector<double>(cell_measure_.begin(), cell_measure_.end()), "m", "exact cell area per unit L");
   {
-    std::vector<double> w(nx_ * (ny_ + 1)), I(nx_ * (ny_ + 1)), P(nx_ * (ny_ + 1));
-    for (std::size_t j = 0; j <= ny_; ++j)
-      for (std::size_t i = 0; i < nx_; ++i) {
-        w[j * nx_ + i] = w_face_[i * (ny_ + 1) + j];
-        I[j * nx_ + i] = face_state_[i * (ny_ + 1) + j].inertia;
-        P[j * nx_ + i] = face_state_[i * (ny_ + 1) + j].pressure;
-      }
-    out.write("/layer/w_s_faces", w, ny_ + 1, nx_, "m/s", "segregation velocity on the eta faces at c = c0 (0 at surface and bottom)");
-    out.write("/layer/inertia_faces", I, ny_ + 1, nx_, "-", "inertia number on the eta faces");
-    out.write("/layer/pressure_faces", P, ny_ + 1, nx_, "Pa", "lithostatic pressure on the eta faces");
+    std::vector<double> w(face_state_.size()), I(face_state_.size()), P(face_state_.size());
+    for (std::size_t f = 0; f < face_state_.size(); ++f) {
+      w[f] = w_face_[f];
+      I[f] = face_state_[f].inertia;
+      P[f] = face_state_[f].pressure;
+    }
+    out.write("/layer/w_s_faces", w, "m/s",
+              "segregation velocity at c = c0 on the faces across the layer, column by column from the bottom (0 at surface and bottom)");
+    out.write("/layer/inertia_faces", I, "-", "inertia number on the same faces");
+    out.write("/layer/pressure_faces", P, "Pa", "lithostatic pressure on the same faces");
   }
   // Bed: band means, transit times, the outflow history and the field on a polar band mesh.
   out.write("/bed/mean_concentration", std::vector<double>(c + n_layer_, c + n_layer_ + nb_), "-",
@@ -822,16 +934,17 @@ void TumblerProblem::write_pictures(const std::string& stem, double t, const dou
       }
   }
   for (std::size_t i = 0; i < nx_; ++i)
-    for (std::size_t j = 0; j < ny_; ++j) {
+    for (std::size_t j = 0; j < ncol_[i]; ++j) {
       std::vector<std::pair<double, double>> poly;
       const int sub = 4;  // follow the curved cell sides
+      const double s_top = s_f_[tube(i, j)], s_bot = lower_s(i, j);
       for (int s = 0; s <= sub; ++s) {
         const double xi = xi_f_[i] + dxi_[i] * s / sub;
-        poly.push_back(px(sec_.L * xi, delta(xi) * eta_f_[j]));
+        poly.push_back(px(sec_.L * xi, streamline_y(xi, s_bot)));
       }
       for (int s = sub; s >= 0; --s) {
         const double xi = xi_f_[i] + dxi_[i] * s / sub;
-        poly.push_back(px(sec_.L * xi, delta(xi) * eta_f_[j + 1]));
+        poly.push_back(px(sec_.L * xi, streamline_y(xi, s_top)));
       }
       cv.fill_polygon(poly, colour_map(c[cell(i, j)]));
     }

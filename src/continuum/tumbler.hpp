@@ -1,18 +1,26 @@
-// Rotating tumbler in the rolling regime (physics.md §2.2): a thin flowing layer on a grid
-// mapped to the layer, xi = x/L, eta = y/delta(x), coupled to a bed in solid-body rotation that
-// is represented exactly as a delay line per layer-bottom face.
+// Rotating tumbler in the rolling regime (physics.md §2.2): a thin flowing layer on a
+// streamtube grid, coupled to a bed in solid-body rotation that is represented exactly as a delay
+// line per layer-bottom face.
 //
 // Layer (surface frame of tumbler_boxes.hpp): delta(x) = delta0 sqrt(1 - x^2/L^2),
 // delta0 = L sqrt(omega/gamma_dot), gamma_dot from Eq. 3-3 unless given. Velocities
-// v_x = gamma_dot (y + delta), v_y = omega x y / delta have the stream function (per unit L)
-//     psi(xi, eta) = omega L (1 - xi^2) (eta + eta^2/2),
-// and the mapped conservative form (checked: J = L delta, eta_x = -eta delta'/delta,
-// delta delta' = -omega x / gamma_dot) reads
-//     delta c_t + d/dxi[psi_eta c] + d/deta[-psi_xi c + w_s c(1-c) - (D/delta) c_eta] = 0.
-// Advective face fluxes are differences of psi at cell corners, so they are discretely
-// divergence-free and vanish exactly at the surface (psi = 0) and the ends xi = +-1. Segregation
-// (Godunov on van Leer MUSCL states) and diffusion (central, with the exact face integral of
-// 1/delta) are zero at eta = 0 and eta = -1. Only advection crosses eta = -1.
+// v_x = gamma_dot (y + delta), v_y = omega x y / delta have the stream function
+//     psi = gamma_dot (y^2/2 + delta y) = -(omega L^2 / 2) s,   s = (1 - xi^2) - ((y + delta)/delta0)^2,
+// with xi = x/L. s = 0 on the free surface and s = 1 - xi^2 on the layer bottom; a streamline
+// s = const enters the layer from the bed at xi = -sqrt(1 - s) and leaves at the mirror point.
+//
+// Grid: columns of equal width in xi; across the layer, cells are bounded by streamlines
+// s_t = 1 - (1 - t/M)^2, t = 0..M (equal thickness in y at xi = 0). Streamline t meets the bottom
+// at |xi| = 1 - t/M, which is a column face when cells_along is a multiple of 2M. Column i then
+// holds the tubes that exist in it; the lowest cell of each column is cut by the layer bottom and
+// is the only one that exchanges with the bed. Because cell boundaries across the layer are
+// streamlines, advection never crosses them: there is no numerical diffusion across streamlines,
+// the defect that a grid mapped by eta = y/delta has (IS lost 3.6 % per revolution of pure
+// transport at 60 x 24). Along a tube the psi flux through a column face is exact; upwind MUSCL
+// (MC limiter) gives the face state. Segregation (Godunov on MUSCL states) and diffusion
+// (two-point, with the exact-width integral of 1/dy over the face) act in y, normal to the
+// surface, and vanish at the surface and at the layer bottom, which only advection crosses.
+// Cell areas are exact (integrals of sqrt(a^2 - xi^2)).
 //
 // Bed: the outflow through bottom face xi in (0, 1) is psi-flux Q; it re-enters at the mirror
 // face -xi after the arc time tau = 2 phi / omega, phi = atan2(x, delta(x) + h) the half angle of
@@ -25,7 +33,9 @@
 // outflow and the current one, an implicit term included in the Jacobian pattern. Times before
 // t = 0 read the initial bed along the band. One extra state per band, the band's mean
 // concentration b with (Q tau) db/dt = Q (c_out - c_in), carries the bed mass so that the total
-// (layer + bed) is a linear invariant conserved by BDF to round-off.
+// (layer + bed) is a linear invariant conserved by BDF to round-off. The outflow of a bottom
+// face lies in the same streamtube as the mirror inflow face, so in pure transport every tube
+// returns its own material to itself.
 //
 // For fill > 1/2 the circles of radius r < |h| - delta0 about the axis never meet the layer
 // (the core); they keep the initial state and simply rotate.
@@ -110,17 +120,25 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   };
   Source locate(double x, double y) const;
   double delta(double xi) const;
-  double psi(double xi, double eta) const;
+  double stream_s(double xi, double y) const;              // s of the streamline through (xi, y)
+  double streamline_y(double xi, double s) const;          // y of streamline s at xi; -delta below the bottom
   double interface_radius(double xi) const;  // distance from the axis to the layer bottom at xi
   double half_angle(double xi) const;        // phi(xi) = atan2(x, delta + h)
   double initial_c(double x, double y) const;
   double orbit_radius(double x, double y) const;  // radius of the bed circle the point's streamline joins
   double bed_value(std::size_t k, double tq, double t, const double* c) const;
   double core_value(double x, double y, double t) const;
+  void build_grid();
   void build_samples();
-  std::size_t cell(std::size_t i, std::size_t j) const { return i * ny_ + j; }
+  // Column i holds cells j = 0 (cut by the layer bottom) .. ncol_[i] - 1 (at the surface);
+  // cell (i, j) lies in tube ncol_[i] - 1 - j, between streamlines s_t and s_{t+1}.
+  std::size_t cell(std::size_t i, std::size_t j) const { return off_[i] + j; }
+  std::size_t tube(std::size_t i, std::size_t j) const { return ncol_[i] - 1 - j; }
+  double lower_s(std::size_t i, std::size_t j) const;  // s of a cell's lower boundary (> bottom for the cut cell)
+  std::size_t vface(std::size_t i, std::size_t j) const { return off_[i] + i + j; }  // face j below cell j
   std::size_t outflow_column(std::size_t k) const { return nb_ + k; }
   std::size_t inflow_column(std::size_t k) const { return nb_ - 1 - k; }
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
   Mixture mix_;
   std::shared_ptr<const Closure> closure_;
@@ -134,10 +152,19 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   std::string initial_state_, layout_;
   double split_ = 0.0;  // position of the initial interface (y*, r* or x*)
   std::size_t nx_ = 0, ny_ = 0, nb_ = 0, n_layer_ = 0;
-  std::vector<double> xi_f_, eta_f_, xi_c_, cell_measure_, inv_delta_int_, dxi_;
-  std::vector<double> U_, V_;  // psi fluxes through xi faces ((nx+1) x ny) and eta faces (nx x (ny+1))
-  std::vector<FlowState> face_state_;  // eta faces, nx x (ny+1)
-  std::vector<double> w_face_, D_face_;
+  std::vector<double> xi_f_, xi_c_, dxi_, s_f_;        // column faces, centres, widths; streamlines s_t
+  std::vector<std::size_t> ncol_, off_;                // cells per column, first cell of each column
+  std::vector<double> cell_measure_;                   // cell area / L (m)
+  std::vector<std::size_t> cell_col_;                  // column of each cell
+  // Column faces along the tubes: psi flux U > 0 (downstream), upstream and downstream cell.
+  std::vector<double> U_;
+  std::vector<std::size_t> xf_up_, xf_dn_;
+  std::vector<std::size_t> left_face_, right_face_;    // per cell: its column faces, kNone at a tube end
+  std::vector<std::size_t> up_cell_, dn_cell_;         // per cell: tube neighbours, kNone at a tube end
+  std::vector<double> Vb_;                             // per column: psi flux up through the bottom
+  // Faces across the layer (vface): closure state, w_s, D and the integral of 1/dy over the face.
+  std::vector<FlowState> face_state_;
+  std::vector<double> w_face_, D_face_, K_face_;
   bool c_dep_closure_ = false, c_dep_diffusion_ = false;
   // Bed bands k = 0..nb-1 (outflow column nb + k, inflow column nb - 1 - k).
   std::vector<double> Q_, tau_, r_face_, phi_face_;
@@ -156,7 +183,7 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   std::vector<std::vector<BedWeight>> bed_w_;   // per band
   std::vector<CoreSample> core_w_;
   std::vector<double> box_w_;
-  mutable std::vector<double> sx_, sy_, fx_, fy_, cin_;
+  mutable std::vector<double> sx_, sy_, fx_, fy_, cin_;  // scratch: slopes, fluxes, bed inflow
   SteadyView steady_view_{*this};
 };
 

@@ -38,7 +38,7 @@ rho = 2500.0
 d = 3e-3
 rho = 7900.0
 [numerics]
-cells_along = 40
+cells_along = 32
 cells_across = 16
 [closure]
 model = "constant"
@@ -133,8 +133,8 @@ TEST(Tumbler, PureTransportKeepsIntensityOverOneRevolution) {
   // IS after one revolution is numerical diffusion (layer) or error of the bed delay line.
   const double T = 5.0;  // 12 RPM
   std::vector<double> loss;
-  for (const char* grid : {"40", "60"}) {
-    const std::string nx = grid, ny = std::string(grid) == "40" ? "16" : "24";
+  for (const char* grid : {"32", "56"}) {
+    const std::string nx = grid, ny = std::string(grid) == "32" ? "16" : "28";
     auto L = load({"closure.w_s=0", "diffusion.model=constant", "diffusion.D=0", "initial.state=segregated",
                    "initial.layout=radial", "numerics.t_end=5", "numerics.cells_along=" + nx, "numerics.cells_across=" + ny});
     const auto r = run_continuum(*L->problem, L->numerics);
@@ -310,7 +310,7 @@ TEST(TumblerSteady, MainCaseSteadyISConvergesAtSecondOrderAndDefaultIsWithinOneP
   // The default main job (cases/tumbler.toml, rheology) at 20 x 8 ... 120 x 48 cells. The finest
   // pair gives the observed order p; Richardson extrapolation with it gives the grid-converged IS.
   struct Run { long nx, ny; double IS; };
-  std::vector<Run> runs{{30, 12, 0}, {60, 24, 0}, {120, 48, 0}};
+  std::vector<Run> runs{{28, 14, 0}, {56, 28, 0}, {112, 56, 0}};
   for (auto& g : runs) {
     auto L = load_main({"numerics.cells_along=" + std::to_string(g.nx), "numerics.cells_across=" + std::to_string(g.ny)});
     const auto r = run_continuum(*L->problem, L->numerics);
@@ -340,7 +340,7 @@ TEST(TumblerSteady, DensityAndSizeRatioExtremesStayBoundedAndConservative) {
       {"size ratio 0.2", {"species2.rho=2500", "species2.d=6e-4"}}};
   for (const auto& [label, sets] : cases) {
     auto s = sets;
-    s.insert(s.end(), {"initial.state=segregated", "numerics.t_end=2.5", "numerics.cells_along=40", "numerics.cells_across=16"});
+    s.insert(s.end(), {"initial.state=segregated", "numerics.t_end=2.5", "numerics.cells_along=32", "numerics.cells_across=16"});
     auto L = load_main(s);
     ContinuumResult r;
     ASSERT_NO_THROW(r = run_continuum(*L->problem, L->numerics)) << label;
@@ -361,7 +361,7 @@ TEST(TumblerSteady, SteadyStateDoesNotDependOnTheStart) {
   // initial cell averages: the split can only match c0 to ~1/(64 cells).
   std::vector<double> IS;
   for (const char* start : {"mixed", "segregated", "inverted"}) {
-    auto L = load_main({std::string("initial.state=") + start, "numerics.cells_along=40", "numerics.cells_across=16",
+    auto L = load_main({std::string("initial.state=") + start, "numerics.cells_along=32", "numerics.cells_across=16",
                         "numerics.steady_tol=1e-8"});
     const auto r = run_continuum(*L->problem, L->numerics);
     ASSERT_TRUE(r.newton.converged) << start << ": " << r.newton.message;

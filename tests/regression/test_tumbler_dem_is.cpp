@@ -11,22 +11,24 @@
 //  - SE_DEM is the standard error of the DEM's steady IS, read from the reference: the larger of
 //    the autocorrelation-time and the one-revolution batch-means estimates over the MSER window
 //    (0.00085 for the recorded run). 3 SE covers the sampling error of the stored DEM mean.
-//  - Delta_0 is the model discrepancy measured when this test was last re-recorded (continuum at
-//    commit 4a12d34, after the fix that makes the tumbler's steady state independent of the start;
-//    DEM reference below): IS_continuum - IS_DEM = 0.38575 - 0.37481 = +0.01094 (+2.9 %, 13 DEM
-//    SE; normalised 0.77150 - 0.75007 = +0.0214). It is recorded here, not recomputed from the files.
+//  - Delta_0 is the model discrepancy measured when this test was last re-recorded (continuum on
+//    the streamtube layer grid, 56 x 28, session 3; DEM reference below): IS_continuum - IS_DEM =
+//    0.38633 - 0.37481 = +0.01152 (+3.1 %, 14 DEM SE; normalised 0.77265 - 0.75007 = +0.0226).
+//    It is recorded here, not recomputed from the files.
 //  The first assertion (the card's comparison) fails when the agreement with the DEM gets worse
 //  than it is now by more than the DEM's resolution, whichever side moved. The second is the drift
 //  guard: the discrepancy itself must stay within 3 SE_DEM of Delta_0, so a change of either side
 //  in either direction (also towards the other) by more than ~0.0025 fails. A deliberate change
 //  must re-measure Delta_0 here and say so in NOTES.md; the failure messages say which side moved.
-//  Delta_0 is a model discrepancy, not noise: the continuum's grid error at 60 x 24 (0.002-0.003,
-//  grid-converged ~0.389, so the discrepancy grows with the grid), its sensitivity to the DEM-
-//  measured shear rate (< 0.002) and the DEM's run-to-run spread (0.0026 over 3 runs) are all well
-//  below it (NOTES.md).
+//  Delta_0 is a model discrepancy, not noise: the continuum's grid error at 56 x 28 (0.001,
+//  grid-converged ~0.3874, so the discrepancy grows a little with the grid), its sensitivity to
+//  the DEM-measured shear rate (< 0.002) and the DEM's run-to-run spread (0.0026 over 3 runs) are
+//  all well below it (NOTES.md).
 //  History: first recorded as 0.37514 - 0.37481 = +0.00033 from the DEM's segregated start, when a
 //  segregated continuum start still carried a slightly different mass (0.3751 segregated, 0.3857
 //  mixed); with that fixed every start gives 0.38575, so that close agreement was fortuitous.
+//  Re-recorded from 0.38575 (mapped eta = y/delta grid, 60 x 24) to 0.38633 when the layer moved
+//  to streamtubes, which removed the grid's numerical diffusion across streamlines.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -46,10 +48,10 @@ const std::string kCase = std::string(SEGFLOW_SOURCE_DIR) + "/cases/tumbler_dem_
 const std::string kReference = std::string(SEGFLOW_SOURCE_DIR) + "/validation/tumbler_dem/dem_reference.json";
 
 // Recorded at the creation of this test (see the header): the two sides and their difference.
-constexpr double kRecordedContinuumIS = 0.38575;
+constexpr double kRecordedContinuumIS = 0.38633;
 constexpr double kRecordedDemIS = 0.37481;
 constexpr double kRecordedDelta = kRecordedContinuumIS - kRecordedDemIS;
-constexpr double kRecordedContinuumISn = 0.77150;  // normalised, same runs
+constexpr double kRecordedContinuumISn = 0.77265;  // normalised, same runs
 constexpr double kRecordedDemISn = 0.75007;
 constexpr double kRecordedDeltaN = kRecordedContinuumISn - kRecordedDemISn;
 
