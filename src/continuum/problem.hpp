@@ -40,7 +40,8 @@ class ContinuumProblem {
   // From now on, observe c at time t as a state held for all time (for the writers).
   virtual void adopt_steady_state(double /*t*/, const double* /*c*/) {}
   // CVODE warm-up before the Newton solve, s: long enough for the transient to have the shape of
-  // the steady state, so that Newton starts inside its basin.
+  // the steady state, so that Newton starts inside its basin. The time path's steady test is
+  // not applied before it either.
   virtual double newton_warmup() const { return 2.0 / relaxation_rate(); }
   double initial_mass() const { return static_cast<double>(initial_mass_); }
   virtual void write_fields(Hdf5File& out, double t, const double* c) const = 0;

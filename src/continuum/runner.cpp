@@ -92,6 +92,7 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
 
   // Steps CVODE to stop_at; with `steady_test`, stops early at twice the time the steady test first held.
   double first_residual = -1.0, progress = 0.0;
+  const double t_min_steady = problem.newton_warmup();
   auto integrate = [&](double stop_at, bool steady_test, double progress_lo, double progress_hi) {
     while (cv.time() < stop_at) {
       // One-step mode: CVODE's own max-steps limit counts per call, so the budget is enforced here.
@@ -108,7 +109,9 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
       res /= lambda;
       observe(t, cv.state(), res);
       if (first_residual < 0) first_residual = std::max(res, opt.steady_tol * 10);
-      if (steady_test && !r.steady_reached && res < opt.steady_tol) {
+      // Not before the warm-up time: a sharp segregated start can have dc/dt ~ 0 at t = 0
+      // (nothing flows across a step yet), which is not a steady state.
+      if (steady_test && !r.steady_reached && res < opt.steady_tol && t >= t_min_steady) {
         r.steady_reached = true;
         r.t_steady = t;
         stop_at = std::min(stop_at, 2.0 * t);

@@ -147,12 +147,13 @@ TEST(Tumbler, PureTransportKeepsIntensityOverOneRevolution) {
     EXPECT_LT(r.mass_error, 1e-12);
     loss.push_back(1 - IS1 / IS0);
   }
-  // Issue 4 asks for 1 %. The bed (a delay line) adds no diffusion, but the layer's MUSCL fluxes
-  // on the mapped grid smear the step where streamlines cross the grid lines. Measured: 6.35 %
-  // at 40 x 16, 3.61 % at the default 60 x 24, 1.33 % at 120 x 48 (order ~1.4; see
-  // validation/tumbler/NOTES.md). Guard the default's figure and the convergence; 1 % is not met.
-  EXPECT_LT(loss[1], 0.04);
-  EXPECT_LT(loss[1], 0.7 * loss[0]);
+  // Issue 4 asks for 1 %. The bed (a delay line) adds no diffusion, and the layer's cells are
+  // bounded by streamlines, so advection never crosses them; what is left is the one tube that
+  // holds the step (its cells average the two species) and its bed band. Measured: 0.62 % at
+  // 32 x 16, 0.20 % at the default 56 x 28 (the mapped eta grid before it lost 3.6 %).
+  EXPECT_LT(loss[0], 0.01);
+  EXPECT_LT(loss[1], 0.01);
+  EXPECT_LT(loss[1], 0.5 * loss[0]);  // the mixed tube is thinner on the finer grid
 }
 
 TEST(Tumbler, HalvesReturnAfterOneRevolutionOfTheBed) {
@@ -307,8 +308,12 @@ TEST(TumblerSteady, NewtonRootIsAFixedPointOfTheDelaySystem) {
 }
 
 TEST(TumblerSteady, MainCaseSteadyISConvergesAtSecondOrderAndDefaultIsWithinOnePercent) {
-  // The default main job (cases/tumbler.toml, rheology) at 20 x 8 ... 120 x 48 cells. The finest
-  // pair gives the observed order p; Richardson extrapolation with it gives the grid-converged IS.
+  // The default main job (cases/tumbler.toml, rheology) on 28 x 14, 56 x 28 (default) and
+  // 112 x 56 streamtube cells. The three give the observed order p; Richardson extrapolation
+  // with it gives the grid-converged IS. Only cells_across matters: 96 x 24 and 48 x 24 agree to
+  // 2e-6. Measured p = 1.82 here; the sequence 12/24/48/96 gives 1.13 then 1.52 (the sharp
+  // segregation front sits at a different sub-cell position on each grid), and its extrapolation
+  // agrees with this one to 0.04 % (validation/tumbler/NOTES.md).
   struct Run { long nx, ny; double IS; };
   std::vector<Run> runs{{28, 14, 0}, {56, 28, 0}, {112, 56, 0}};
   for (auto& g : runs) {
@@ -321,9 +326,9 @@ TEST(TumblerSteady, MainCaseSteadyISConvergesAtSecondOrderAndDefaultIsWithinOneP
   const double p = std::log2(d1 / d2);
   const double IS_inf = runs[2].IS + d2 / (std::pow(2.0, p) - 1.0);
   const double err_default = std::abs(runs[1].IS - IS_inf) / IS_inf;
-  std::printf("steady IS: 30x12 %.6f, 60x24 %.6f, 120x48 %.6f; observed order %.2f; extrapolated %.6f; default error %.2f %%\n",
+  std::printf("steady IS: 28x14 %.6f, 56x28 %.6f, 112x56 %.6f; observed order %.2f; extrapolated %.6f; default error %.2f %%\n",
               runs[0].IS, runs[1].IS, runs[2].IS, p, IS_inf, 100 * err_default);
-  EXPECT_GT(p, 1.5);  // MUSCL + Godunov: second order where smooth, first at the limited fronts
+  EXPECT_GT(p, 1.0);  // MUSCL + Godunov: second order where smooth, first at the limited fronts
   EXPECT_LT(p, 2.6);
   EXPECT_LT(err_default, 0.01);  // issue 4: the default within 1 % of the grid-converged value
   EXPECT_LT(std::abs(runs[1].IS - runs[2].IS) / runs[2].IS, 0.01);
@@ -370,4 +375,18 @@ TEST(TumblerSteady, SteadyStateDoesNotDependOnTheStart) {
   std::printf("steady IS from mixed %.6f, segregated %.6f, inverted %.6f\n", IS[0], IS[1], IS[2]);
   EXPECT_NEAR(IS[1], IS[0], 2e-4 * IS[0]);
   EXPECT_NEAR(IS[2], IS[0], 2e-4 * IS[0]);
+}
+
+TEST(TumblerSteady, TimePathDoesNotCallASharpStartSteady) {
+  // A segregated start has dc/dt ~ 0 almost everywhere at t = 0; the time path's steady test used
+  // to accept it after two steps (t = 3e-4 s, IS = the initial 0.48). It now waits for the
+  // warm-up (one revolution): within two revolutions it either finds no steady state or finds one
+  // after the first.
+  auto L = load_main({"initial.state=segregated", "numerics.steady_solver=time", "numerics.t_max=10",
+                      "numerics.cells_along=32", "numerics.cells_across=16"});
+  const auto r = run_continuum(*L->problem, L->numerics);
+  std::printf("time path from a segregated start: steady %d at t = %.3g s, IS %.4f (IS(0) = %.4f)\n", r.steady_reached,
+              r.t_steady, r.IS_steady, r.IS.front());
+  EXPECT_TRUE(!r.steady_reached || r.t_steady >= period(*L));
+  EXPECT_GT(r.t_final, period(*L));
 }
