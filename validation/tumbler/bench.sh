@@ -1,6 +1,6 @@
 #!/bin/bash
 # Speed-accuracy trade of the tumbler main job (issue 4 benchmark; not a test).
-# Runs the default case (cases/tumbler.toml: 60 x 24 layer cells, rheology) at 0.5x, 1x, 2x and
+# Runs the default case (cases/tumbler.toml: 56 x 28 streamtube cells, rheology) at 0.5x, 1x, 2x and
 # 4x the layer resolution to its steady state (CVODE warm-up of one revolution + KINSOL Newton)
 # and prints wall time, the ratio of wall time to the 1x run made in the same session, steps,
 # Newton iterations, the steady IS and its distance to the finest run.
@@ -14,7 +14,7 @@ CASE=$(dirname "$0")/../../cases/tumbler.toml
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 for f in $FACTORS; do
-  nx=$(python3 -c "print(int(round(60 * $f)))"); ny=$(python3 -c "print(int(round(24 * $f)))")
+  nx=$(python3 -c "print(int(round(56 * $f)))"); ny=$(python3 -c "print(int(round(28 * $f)))")
   start=$(date +%s.%N)
   "$BIN" --case "$CASE" --model "$MODEL" --quiet --no-plots --json --out "$OUT/r$f.h5" \
     --set numerics.cells_along=$nx --set numerics.cells_across=$ny > "$OUT/r$f.json"
