@@ -149,7 +149,7 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
   for (std::size_t i = 0; i < nx_; ++i)
     for (std::size_t j = 0; j <= ncol_[i]; ++j) {
       FlowState& s = face_state_[vface(i, j)];
-      const double depth_y = j == 0 ? delta(xi_c_[i]) : -streamline_y(xi_c_[i], s_f_[ncol_[i] - j]);
+      const double depth_y = j == 0 ? delta(xi_c_[i]) : -streamline_y(xi_c_[i], ncol_[i] - j);
       s.c = mix_.c0;
       s.shear_rate = gdot_;
       s.pressure = phi_pack_ * rho_ * g_n * std::max(depth_y, 0.5 * d_);
@@ -314,11 +314,14 @@ double TumblerProblem::stream_s(double xi, double y) const {
   return (1.0 - xi * xi) - u * u;
 }
 
-double TumblerProblem::streamline_y(double xi, double s) const {
-  return -delta(xi) + delta0_ * std::sqrt(std::max(0.0, 1.0 - xi * xi - s));
+double TumblerProblem::streamline_y(double xi, std::size_t t) const {
+  // 1 - xi^2 - s_t = u_t^2 - xi^2, factored so that it is exactly 0 where the streamline meets
+  // the bottom at a column face.
+  const double u = u_f_[t], a = std::abs(xi);
+  return -delta(xi) + delta0_ * std::sqrt(std::max(0.0, (u - a) * (u + a)));
 }
 
-double TumblerProblem::lower_s(std::size_t i, std::size_t j) const { return s_f_[tube(i, j) + 1]; }
+
 
 void TumblerProblem::build_grid() {
   const std::size_t M = ny_, r = nb_ / M;  // r columns per tube crossing
@@ -330,10 +333,13 @@ void TumblerProblem::build_grid() {
     xi_c_[i] = 0.5 * (xi_f_[i] + xi_f_[i + 1]);
     dxi_[i] = xi_f_[i + 1] - xi_f_[i];
   }
+  // u_t = (M - t)/M as one correctly rounded division, so that it equals the column face
+  // (i - nb)/nb = r (M - t)/(r M) where streamline t meets the bottom, to the last bit.
   s_f_.resize(M + 1);
+  u_f_.resize(M + 1);
   for (std::size_t t = 0; t <= M; ++t) {
-    const double u = 1.0 - static_cast<double>(t) / static_cast<double>(M);
-    s_f_[t] = 1.0 - u * u;
+    u_f_[t] = static_cast<double>(M - t) / static_cast<double>(M);
+    s_f_[t] = 1.0 - u_f_[t] * u_f_[t];
   }
   // Column face i at |xi| = q / nb: the layer bottom there is s_b = 1 - xi^2, which is exactly
   // s_{M - q/r} when the face is a crossing. Tubes present at the face: t r < nb - q.
@@ -359,13 +365,15 @@ void TumblerProblem::build_grid() {
 
   // Exact areas: the region between two streamlines is the difference of two clipped
   // semicircle integrals, delta0 L int sqrt(max(0, a^2 - xi^2)) dxi with a^2 = 1 - s.
-  auto clipped = [](double lo, double hi, double a2) {
-    if (!(a2 > 0.0)) return 0.0;
-    const double a = std::sqrt(a2);
+  auto clipped = [](double lo, double hi, double a) {
+    if (!(a > 0.0)) return 0.0;
+    const double a2 = a * a;
     lo = std::max(lo, -a);
     hi = std::min(hi, a);
     if (!(hi > lo)) return 0.0;
-    auto F = [&](double x) { return 0.5 * (x * std::sqrt(std::max(0.0, a2 - x * x)) + a2 * std::asin(std::clamp(x / a, -1.0, 1.0))); };
+    auto F = [&](double x) {
+      return 0.5 * (x * std::sqrt(std::max(0.0, (a - x) * (a + x))) + a2 * std::asin(std::clamp(x / a, -1.0, 1.0)));
+    };
     return F(hi) - F(lo);
   };
   cell_measure_.resize(n_layer_);
@@ -373,7 +381,7 @@ void TumblerProblem::build_grid() {
     for (std::size_t j = 0; j < ncol_[i]; ++j) {
       const std::size_t t = tube(i, j);
       cell_measure_[cell(i, j)] =
-          delta0_ * (clipped(xi_f_[i], xi_f_[i + 1], 1.0 - s_f_[t]) - clipped(xi_f_[i], xi_f_[i + 1], 1.0 - s_f_[t + 1]));
+          delta0_ * (clipped(xi_f_[i], xi_f_[i + 1], u_f_[t]) - clipped(xi_f_[i], xi_f_[i + 1], u_f_[t + 1]));
       if (!(cell_measure_[cell(i, j)] > 0.0)) throw std::logic_error("tumbler: empty streamtube cell");
     }
 
@@ -412,11 +420,11 @@ void TumblerProblem::build_grid() {
   K_face_.assign(n_layer_ + nx_, 0.0);
   for (std::size_t i = 0; i < nx_; ++i)
     for (std::size_t j = 1; j < ncol_[i]; ++j) {
-      const double s_above = s_f_[tube(i, j)], s_below = lower_s(i, j - 1);
+      const std::size_t t_above = tube(i, j), t_below = tube(i, j - 1) + 1;
       double K = 0.0;
       for (int g = 0; g < 4; ++g) {
         const double xi = xi_c_[i] + 0.5 * dxi_[i] * gx[g];
-        const double dy = 0.5 * (streamline_y(xi, s_above) - streamline_y(xi, s_below));
+        const double dy = 0.5 * (streamline_y(xi, t_above) - streamline_y(xi, t_below));
         K += 0.5 * dxi_[i] * gw[g] / dy;
       }
       K_face_[vface(i, j)] = K;
@@ -581,7 +589,7 @@ std::vector<double> TumblerProblem::initial_state() const {
         double sum = 0.0, wsum = 0.0;
         for (int a = 0; a < m; ++a) {
           const double xi = xi_f_[i] + (a + 0.5) / m * dxi_[i];
-          const double y_top = streamline_y(xi, s_f_[tube(i, j)]), y_bot = streamline_y(xi, lower_s(i, j));
+          const double y_top = streamline_y(xi, tube(i, j)), y_bot = streamline_y(xi, tube(i, j) + 1);
           const double h = y_top - y_bot;
           if (!(h > 0.0)) continue;
           for (int b = 0; b < m; ++b) sum += h * initial_c(xi * sec_.L, y_bot + (b + 0.5) / m * h);
@@ -780,7 +788,7 @@ void TumblerProblem::write_fields(Hdf5File& out, double t, const double* c) cons
   for (std::size_t r = 0; r <= ny_; ++r)
     for (std::size_t i = 0; i <= nx_; ++i) {
       X[r * cols + i] = sec_.L * xi_f_[i];
-      Y[r * cols + i] = streamline_y(xi_f_[i], s_f_[ny_ - r]);
+      Y[r * cols + i] = streamline_y(xi_f_[i], ny_ - r);
     }
   for (std::size_t i = 0; i < nx_; ++i)
     for (std::size_t j = 0; j < ncol_[i]; ++j) C[(ny_ - 1 - tube(i, j)) * nx_ + i] = c[cell(i, j)];
@@ -937,14 +945,14 @@ void TumblerProblem::write_pictures(const std::string& stem, double t, const dou
     for (std::size_t j = 0; j < ncol_[i]; ++j) {
       std::vector<std::pair<double, double>> poly;
       const int sub = 4;  // follow the curved cell sides
-      const double s_top = s_f_[tube(i, j)], s_bot = lower_s(i, j);
+      const std::size_t t_top = tube(i, j), t_bot = t_top + 1;
       for (int s = 0; s <= sub; ++s) {
         const double xi = xi_f_[i] + dxi_[i] * s / sub;
-        poly.push_back(px(sec_.L * xi, streamline_y(xi, s_bot)));
+        poly.push_back(px(sec_.L * xi, streamline_y(xi, t_bot)));
       }
       for (int s = sub; s >= 0; --s) {
         const double xi = xi_f_[i] + dxi_[i] * s / sub;
-        poly.push_back(px(sec_.L * xi, streamline_y(xi, s_top)));
+        poly.push_back(px(sec_.L * xi, streamline_y(xi, t_top)));
       }
       cv.fill_polygon(poly, colour_map(c[cell(i, j)]));
     }

@@ -121,7 +121,7 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   Source locate(double x, double y) const;
   double delta(double xi) const;
   double stream_s(double xi, double y) const;              // s of the streamline through (xi, y)
-  double streamline_y(double xi, double s) const;          // y of streamline s at xi; -delta below the bottom
+  double streamline_y(double xi, std::size_t t) const;     // y of streamline s_t at xi; -delta below the bottom
   double interface_radius(double xi) const;  // distance from the axis to the layer bottom at xi
   double half_angle(double xi) const;        // phi(xi) = atan2(x, delta + h)
   double initial_c(double x, double y) const;
@@ -134,7 +134,6 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   // cell (i, j) lies in tube ncol_[i] - 1 - j, between streamlines s_t and s_{t+1}.
   std::size_t cell(std::size_t i, std::size_t j) const { return off_[i] + j; }
   std::size_t tube(std::size_t i, std::size_t j) const { return ncol_[i] - 1 - j; }
-  double lower_s(std::size_t i, std::size_t j) const;  // s of a cell's lower boundary (> bottom for the cut cell)
   std::size_t vface(std::size_t i, std::size_t j) const { return off_[i] + i + j; }  // face j below cell j
   std::size_t outflow_column(std::size_t k) const { return nb_ + k; }
   std::size_t inflow_column(std::size_t k) const { return nb_ - 1 - k; }
@@ -152,7 +151,7 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   std::string initial_state_, layout_;
   double split_ = 0.0;  // position of the initial interface (y*, r* or x*)
   std::size_t nx_ = 0, ny_ = 0, nb_ = 0, n_layer_ = 0;
-  std::vector<double> xi_f_, xi_c_, dxi_, s_f_;        // column faces, centres, widths; streamlines s_t
+  std::vector<double> xi_f_, xi_c_, dxi_, s_f_, u_f_;  // column faces, centres, widths; streamlines s_t = 1 - u_t^2
   std::vector<std::size_t> ncol_, off_;                // cells per column, first cell of each column
   std::vector<double> cell_measure_;                   // cell area / L (m)
   std::vector<std::size_t> cell_col_;                  // column of each cell

@@ -128,6 +128,31 @@ TEST(Tumbler, LayerScalesFollowEq33AndThinLayer) {
   EXPECT_GT(reg["I_max"].get<double>(), reg["I_min"].get<double>());
 }
 
+TEST(Tumbler, StreamtubeGridTilesTheLayerAndIsDivergenceFree) {
+  // The streamtube cells' exact areas add up to the half ellipse under delta(x), pi delta0 L / 2,
+  // and the discrete velocity is divergence-free: a uniform state with w_s = 0 does not change,
+  // in the delay system and in its steady limit. Grids with one and two columns per crossing.
+  for (const auto& [nx, ny] : std::vector<std::pair<int, int>>{{32, 16}, {56, 28}, {64, 16}, {12, 2}}) {
+    auto L = load({"closure.w_s=0", "diffusion.model=constant", "diffusion.D=1e-4", "initial.state=mixed",
+                   "numerics.cells_along=" + std::to_string(nx), "numerics.cells_across=" + std::to_string(ny)});
+    auto& T = tumbler(*L);
+    const auto c = T.initial_state();
+    const std::size_t n_layer = T.size() - static_cast<std::size_t>(nx / 2);
+    long double area = 0.0L;
+    for (std::size_t i = 0; i < n_layer; ++i) area += T.mass_weights()[i];
+    const double exact = M_PI * T.delta0() * T.section().L / 2.0;
+    EXPECT_NEAR(static_cast<double>(area), exact, 1e-13 * exact) << nx << "x" << ny;
+    EXPECT_EQ(n_layer, static_cast<std::size_t>(ny * (ny + 1) * (nx / (2 * ny))))  // M(M+1) per column per crossing
+        << nx << "x" << ny;
+    std::vector<double> g(T.size());
+    T.rhs(0.0, c.data(), g.data());
+    const double rate = T.omega() * T.section().L / T.delta0();  // psi flux / cell size, ~U/A
+    for (std::size_t i = 0; i < g.size(); ++i) ASSERT_NEAR(g[i], 0.0, 1e-12 * rate) << "row " << i << " of " << nx << "x" << ny;
+    T.steady_system()->rhs(0.0, c.data(), g.data());
+    for (std::size_t i = 0; i < g.size(); ++i) ASSERT_NEAR(g[i], 0.0, 1e-12 * rate) << "steady row " << i;
+  }
+}
+
 TEST(Tumbler, PureTransportKeepsIntensityOverOneRevolution) {
   // D = w_s = 0 and species on separate orbits: the exact solution is steady, so any change of
   // IS after one revolution is numerical diffusion (layer) or error of the bed delay line.
