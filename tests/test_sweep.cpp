@@ -44,3 +44,36 @@ TEST(Sweep, BadGridPointIsRejectedBeforeAnyRun) {
   const std::string path = resolve_case_path("shear_cell");
   EXPECT_THROW(run_sweep(path, {}, {parse_sweep_axis("flow.pressure=78,-1")}, 1, false), InputError);
 }
+
+TEST(Sweep, FroudeScaleUpKeepsTheFroudeNumberAndEqualsTheSingleRuns) {
+  // Drum scale-up at constant Fr = omega^2 R/g: N = N_ref (D_ref/D)^(1/2) from the case's
+  // 0.15 m, 12 RPM; with --scale-boxes the IS boxes grow with D.
+  const std::string path = resolve_case_path("tumbler");
+  const std::vector<Override> base = {{"numerics.cells_along", "28"}, {"numerics.cells_across", "14"}};
+  const auto s = run_sweep(path, base, {parse_sweep_axis("geometry.diameter=0.15,0.6")}, 2, false, ScaleRule{"froude", true});
+  ASSERT_EQ(s.points.size(), 2u);
+  ASSERT_TRUE(s.points[0].ok && s.points[1].ok);
+  EXPECT_NEAR(std::stod(s.points[1].derived_rpm), 6.0, 1e-9);  // 12 (0.15/0.6)^(1/2)
+  EXPECT_NEAR(std::stod(s.points[1].derived_box), 0.04, 1e-12);
+  EXPECT_NEAR(s.points[1].froude, s.points[0].froude, 1e-12 * s.points[0].froude);
+  auto o = base;
+  o.insert(o.end(), {{"geometry.diameter", "0.6"}, {"flow.rpm", s.points[1].derived_rpm}, {"output.box_size", "0.04"}});
+  auto L = load_continuum_case(RawCase::from_file(path), o);
+  EXPECT_EQ(run_continuum(*L->problem, L->numerics).IS_steady, s.points[1].result.IS_steady);
+  const std::string csv = sweep_csv(s);
+  EXPECT_NE(csv.find("flow.rpm (froude rule)"), std::string::npos);
+  // Tip speed halves the RPM per doubling instead.
+  EXPECT_DOUBLE_EQ(ScaleRule{"tip-speed"}.exponent(), 1.0);
+}
+
+TEST(Sweep, ScaleRuleMisuseIsRejected) {
+  const std::string path = resolve_case_path("tumbler");
+  EXPECT_THROW(run_sweep(path, {}, {parse_sweep_axis("geometry.fill=0.3,0.5")}, 1, false, ScaleRule{"froude"}), InputError);
+  EXPECT_THROW(run_sweep(path, {}, {parse_sweep_axis("geometry.diameter=0.15,0.3"), parse_sweep_axis("flow.rpm=6,12")}, 1,
+                         false, ScaleRule{"froude"}),
+               InputError);
+  EXPECT_THROW(run_sweep(path, {}, {parse_sweep_axis("geometry.diameter=0.15,0.3")}, 1, false, ScaleRule{"bogus"}), InputError);
+  EXPECT_THROW(run_sweep(resolve_case_path("shear_cell"), {}, {parse_sweep_axis("flow.pressure=78,117")}, 1, false,
+                         ScaleRule{"", true}),
+               InputError);
+}

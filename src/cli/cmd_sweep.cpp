@@ -12,10 +12,10 @@
 namespace segflow::cli {
 namespace {
 
-std::string case_name, model, out;
+std::string case_name, model, out, scale;
 std::vector<std::string> sets, varies;
 int jobs = 2;
-bool quiet = false, no_plots = false;
+bool quiet = false, no_plots = false, scale_boxes = false;
 
 int sweep() {
   const std::string path = resolve_case_path(case_name);
@@ -28,7 +28,7 @@ int sweep() {
   if (out.empty()) out = std::filesystem::path(path).stem().string() + "_sweep.csv";
   const auto dir = std::filesystem::absolute(out).parent_path();
   if (!std::filesystem::is_directory(dir)) throw InputError("output directory '" + dir.string() + "' does not exist");
-  const SweepResult s = run_sweep(path, base, axes, jobs, !quiet);
+  const SweepResult s = run_sweep(path, base, axes, jobs, !quiet, ScaleRule{scale, scale_boxes});
   const std::string tmp = out + ".tmp";
   std::ofstream(tmp) << sweep_csv(s);
   std::filesystem::rename(tmp, out);
@@ -37,7 +37,8 @@ int sweep() {
     std::map<std::string, PlotSeries> curves;
     for (const auto& p : s.points) {
       if (!p.ok) continue;
-      const std::string label = axes.size() > 1 ? axes[1].key + " = " + p.values[1] : "IS_steady";
+      const std::string label = axes.size() > 1 ? axes[1].key + " = " + p.values[1]
+                                                : (scale.empty() ? "IS_steady" : "IS_steady, " + scale + " scale-up");
       auto& c = curves[label];
       c.label = label;
       c.x.push_back(std::stod(p.values[0]));
@@ -68,6 +69,14 @@ const Commands::Registration reg({"sweep", "run a case over a grid of one or two
                                     sub.add_option("--vary", varies, "key=from:to:n[:log] or key=v1,v2,... (one or two)")
                                         ->required()->take_all();
                                     sub.add_option("--set", sets, "fixed override: table.key=value")->take_all();
+                                    sub.add_option("--scale", scale,
+                                                   "drum scale-up rule with --vary geometry.diameter=...: flow.rpm = N_ref "
+                                                   "(D_ref/D)^k from the case's D_ref, N_ref; froude (k = 1/2, constant "
+                                                   "omega^2 R/g), tip-speed (k = 1), rpm (k = 0)")
+                                        ->check(CLI::IsMember({"froude", "tip-speed", "rpm"}));
+                                    sub.add_flag("--scale-boxes", scale_boxes,
+                                                 "with --scale: output.box_size grows with D too (similar IS boxes, the "
+                                                 "same box count); default: the case's box size (a sampler of fixed size)");
                                     sub.add_option("--out", out, "CSV file (default <case>_sweep.csv); a PNG goes next to it");
                                     sub.add_option("--jobs", jobs, "runs in parallel (threads)")->check(CLI::Range(1, 256));
                                     sub.add_flag("--quiet", quiet, "no progress bar");

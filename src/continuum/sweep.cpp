@@ -59,14 +59,45 @@ SweepAxis parse_sweep_axis(const std::string& spec) {
   return a;
 }
 
+double ScaleRule::exponent() const {
+  if (name == "froude") return 0.5;
+  if (name == "tip-speed") return 1.0;
+  if (name == "rpm") return 0.0;
+  throw InputError("--scale: unknown rule '" + name + "'; allowed: " + kScaleRules);
+}
+
 SweepResult run_sweep(const std::string& case_path, const std::vector<Override>& base, const std::vector<SweepAxis>& axes,
-                      int jobs, bool progress_bar) {
+                      int jobs, bool progress_bar, const ScaleRule& rule) {
   const auto start = std::chrono::steady_clock::now();
   SweepResult s;
   s.axes = axes;
+  s.rule = rule;
   std::size_t total = 1;
   for (const auto& a : axes) total *= a.values.size();
   const RawCase raw = RawCase::from_file(case_path);
+  // Scale rule: the reference drum is the base case itself.
+  std::size_t diameter_axis = axes.size();
+  double k_rule = 0.0, D_ref = 0.0, N_ref = 0.0, box_ref = 0.0;
+  if (!rule.name.empty()) {
+    k_rule = rule.exponent();
+    for (std::size_t ax = 0; ax < axes.size(); ++ax) {
+      if (axes[ax].key == "geometry.diameter") diameter_axis = ax;
+      if (axes[ax].key == "flow.rpm")
+        throw InputError("--scale " + rule.name + " sets flow.rpm from geometry.diameter; do not also --vary flow.rpm");
+    }
+    if (diameter_axis == axes.size())
+      throw InputError("--scale " + rule.name + " needs --vary geometry.diameter=... (the rule maps the diameter to flow.rpm)");
+    const auto ref = load_continuum_case(raw, base);
+    if (ref->geometry != "tumbler") throw InputError("--scale applies to the tumbler, not to '" + ref->geometry + "'");
+    D_ref = ref->resolved.real("geometry.diameter");
+    N_ref = ref->resolved.real("flow.rpm");
+    box_ref = ref->resolved.real("output.box_size");
+    for (std::size_t ax = 0; ax < axes.size(); ++ax)
+      if (rule.boxes && axes[ax].key == "output.box_size")
+        throw InputError("--scale-boxes sets output.box_size from geometry.diameter; do not also --vary it");
+  } else if (rule.boxes) {
+    throw InputError("--scale-boxes needs a --scale rule");
+  }
   std::vector<std::vector<Override>> overrides(total);
   for (std::size_t k = 0; k < total; ++k) {
     SweepPoint p;
@@ -78,6 +109,15 @@ SweepResult run_sweep(const std::string& case_path, const std::vector<Override>&
       rest /= vals.size();
     }
     for (std::size_t ax = 0; ax < axes.size(); ++ax) o.push_back({axes[ax].key, p.values[ax]});
+    if (diameter_axis < axes.size()) {
+      const double D = std::stod(p.values[diameter_axis]);
+      p.derived_rpm = num(N_ref * std::pow(D_ref / D, k_rule));
+      o.push_back({"flow.rpm", p.derived_rpm});
+      if (rule.boxes) {
+        p.derived_box = num(box_ref * D / D_ref);
+        o.push_back({"output.box_size", p.derived_box});
+      }
+    }
     load_continuum_case(raw, o);  // validation only: any bad point stops the sweep before it runs
     overrides[k] = std::move(o);
     s.points.push_back(std::move(p));
@@ -91,6 +131,9 @@ SweepResult run_sweep(const std::string& case_path, const std::vector<Override>&
       try {
         auto L = load_continuum_case(raw, overrides[k]);
         p.result = run_continuum(*L->problem, L->numerics, false);
+        const auto reg = L->problem->regime();
+        if (reg.contains("Froude")) p.froude = reg["Froude"].get<double>();
+        if (reg.contains("Peclet")) p.peclet = reg["Peclet"].get<double>();
         p.warnings = L->warnings;
         p.warnings.insert(p.warnings.end(), p.result.warnings.begin(), p.result.warnings.end());
         p.ok = true;
@@ -113,10 +156,15 @@ SweepResult run_sweep(const std::string& case_path, const std::vector<Override>&
 std::string sweep_csv(const SweepResult& s) {
   std::ostringstream os;
   for (const auto& a : s.axes) os << a.key << ",";
-  os << "ok,IS_steady,IS_steady_normalized,IS_steady_std,t_steady_s,steady_reached,mass_error,c_min,c_max,steps,"
+  if (!s.rule.name.empty()) os << "flow.rpm (" << s.rule.name << " rule),";
+  if (s.rule.boxes) os << "output.box_size (scaled),";
+  os << "Froude,Peclet,ok,IS_steady,IS_steady_normalized,IS_steady_std,t_steady_s,steady_reached,mass_error,c_min,c_max,steps,"
         "rhs_evals,jac_evals,wall_s,warnings\n";
   for (const auto& p : s.points) {
     for (const auto& v : p.values) os << v << ",";
+    if (!s.rule.name.empty()) os << p.derived_rpm << ",";
+    if (s.rule.boxes) os << p.derived_box << ",";
+    os << (std::isnan(p.froude) ? "" : num(p.froude)) << "," << (std::isnan(p.peclet) ? "" : num(p.peclet)) << ",";
     const auto& r = p.result;
     std::string w = p.ok ? "" : p.error;
     for (const auto& x : p.warnings) w += (w.empty() ? "" : " | ") + x;

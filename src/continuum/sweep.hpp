@@ -1,6 +1,7 @@
 // Parameter sweeps for scale-up studies: run one case over a grid of values of one or two keys
 // (e.g. geometry.rpm x geometry.fill for a drum) and tabulate the steady IS of each run.
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,23 @@ struct SweepAxis {
 // "key=a:b:n" (linear), "key=a:b:n:log" (geometric) or "key=v1,v2,...".
 SweepAxis parse_sweep_axis(const std::string& spec);
 
+// Scale-up rule for a drum: when geometry.diameter varies, flow.rpm follows it from the base
+// case's (D_ref, N_ref) as N = N_ref (D_ref/D)^k. "froude": k = 1/2 (constant Fr = omega^2 R/g,
+// the usual rule for rolling drums); "tip-speed": k = 1 (constant omega R, i.e. wall speed);
+// "rpm": k = 0 (the same RPM). Empty: no rule.
+// With `boxes`, output.box_size also scales with D (geometrically similar IS boxes, the same box
+// count); without, it stays the base case's (a sampler of fixed physical size).
+struct ScaleRule {
+  std::string name;
+  bool boxes = false;
+  double exponent() const;  // k; throws InputError for an unknown name
+};
+inline const char* kScaleRules = "froude, tip-speed, rpm";
+
 struct SweepPoint {
   std::vector<std::string> values;  // one per axis
+  std::string derived_rpm, derived_box;  // flow.rpm (and output.box_size) set by the scale rule
+  double froude = NAN, peclet = NAN;  // from the problem's regime, where it reports them
   bool ok = false;
   std::string error;  // numerical failure message when !ok
   ContinuumResult result;
@@ -26,13 +42,14 @@ struct SweepPoint {
 
 struct SweepResult {
   std::vector<SweepAxis> axes;
+  ScaleRule rule;
   std::vector<SweepPoint> points;  // row-major over the axes
   double wall_s = 0.0;
 };
 
 // Validates every grid point first (InputError before any run), then runs them in parallel.
 SweepResult run_sweep(const std::string& case_path, const std::vector<Override>& base, const std::vector<SweepAxis>& axes,
-                      int jobs, bool progress_bar);
+                      int jobs, bool progress_bar, const ScaleRule& rule = {});
 
 std::string sweep_csv(const SweepResult& s);
 
