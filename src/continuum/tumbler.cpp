@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "continuum/face_flux.hpp"
+#include "continuum/regime_checks.hpp"
 #include "core/case.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/png_image.hpp"
@@ -164,6 +165,15 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
       I_max_ = std::max(I_max_, s.inertia);
     }
   warnings_.insert(warnings_.end(), validity.begin(), validity.end());
+  {
+    double w_max = 0.0;
+    for (double w : w_face_) w_max = std::max(w_max, std::abs(w));
+    std::string terms;
+    for (const auto& t : closure_->terms()) terms += (terms.empty() ? "" : "; ") + t;
+    auto w = free_fall_warning(w_max, g_n, mix_.d_large(), terms);
+    if (!w.empty())
+      warnings_.push_back(w + "; here it is " + fmt(w_max / (gdot_ * delta0_)) + " x the layer's surface speed gamma_dot delta0");
+  }
   c_dep_closure_ = closure_->depends_on_c();
   c_dep_diffusion_ = diffusion_->depends_on_c();
   {

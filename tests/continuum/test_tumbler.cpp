@@ -415,3 +415,15 @@ TEST(TumblerSteady, TimePathDoesNotCallASharpStartSteady) {
   EXPECT_TRUE(!r.steady_reached || r.t_steady >= period(*L));
   EXPECT_GT(r.t_final, period(*L));
 }
+
+TEST(Tumbler, SegregationFasterThanFreeFallIsWarnedAbout) {
+  // rheology-size at r = 1/2 gives w_s ~ 4 m/s, V_s = w_s/sqrt(g_n d) ~ 25 (models/NOTES.md,
+  // doubt 1): the run says so. The thesis drum with its density contrast (V_s ~ 0.14) does not.
+  auto has = [](const std::vector<std::string>& w) {
+    return std::any_of(w.begin(), w.end(), [](const std::string& s) { return s.find("faster than free fall") != std::string::npos; });
+  };
+  auto size = load_main({"species2.rho=2500", "species2.d=1.5e-3"});
+  EXPECT_TRUE(has(size->problem->warnings()));
+  auto main = load_main({});
+  EXPECT_FALSE(has(main->problem->warnings()));
+}
