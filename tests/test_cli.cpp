@@ -179,3 +179,19 @@ TEST_F(Cli, TumblerMainJobHasTheShearCellKeysAndWritesItsFiles) {
   for (const char* k : {"steady IS", "IS within 1 %", "I in [", "Fr = ", "closure terms", "density: Eq. 4-9", "newton"})
     EXPECT_NE(t.output.find(k), std::string::npos) << k << "\n" << t.output;
 }
+
+TEST_F(Cli, CheckValidatesContinuumAndDemCases) {
+  // Every shipped case passes `segflow check`, DEM cases included (they have a [scene] table);
+  // a bad DEM key exits 2 and names the key and the valid tables.
+  for (const char* name : {"shear_cell", "tumbler", "tumbler_dem_match", "tumbler_dem", "shear_cell_dem", "impact"}) {
+    const auto r = run(std::string("check ") + name, dir_);
+    EXPECT_EQ(r.status, 0) << name << ": " << r.output;
+    EXPECT_NE(r.output.find("ok: "), std::string::npos) << name;
+  }
+  EXPECT_NE(run("check tumbler_dem", dir_).output.find("DEM scene tumbler"), std::string::npos);
+  const auto bad = run("check tumbler_dem --set drum.rpm=3", dir_);
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("'drum.rpm'"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("[tumbler]"), std::string::npos) << bad.output;
+  EXPECT_EQ(run("check tumbler_dem --model rheology", dir_).status, 2);
+}
