@@ -37,6 +37,10 @@ class ContinuumProblem {
   virtual std::size_t conserved_row();
   // Box concentrations when the state c has been held for all time (steady bed).
   virtual std::vector<double> steady_box_concentrations(const double* c) const { return box_concentrations(0.0, c); }
+  // Switch to a monotone first-order variant of the same equations (same grid, no
+  // reconstruction, smooth fluxes) and back. The steady solve uses its root as a continuation
+  // start when Newton on the second-order scheme fails (its limiters' kinks). false: no variant.
+  virtual bool set_low_order(bool /*on*/) { return false; }
   // From now on, observe c at time t as a state held for all time (for the writers).
   virtual void adopt_steady_state(double /*t*/, const double* /*c*/) {}
   // CVODE warm-up before the Newton solve, s: long enough for the transient to have the shape of

@@ -182,7 +182,32 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
       if (ok) {
         how << "KINSOL Newton steady solve (" << r.newton.iters << " iterations"
             << ") after a CVODE warm-up to t = " << t_warm << " s";
-      } else {
+      } else if (problem.set_low_order(true)) {
+        // Continuation: the monotone first-order variant has smooth fluxes and no limiter, and its
+        // root is close to the second-order one (at layer Pe ~ 1e3...1e4 this is what converges).
+        struct Restore {
+          ContinuumProblem& p;
+          ~Restore() { p.set_low_order(false); }
+        } restore{problem};
+        r.warnings.push_back("Newton with a refreshed Jacobian did not converge either (" + r.newton.message +
+                             "); continued from the steady state of the first-order scheme");
+        c.assign(cv.state(), cv.state() + sys.size());
+        so.setup_every = 1;
+        const bool low_ok = newton_from(c);
+        const long low_iters = r.newton.iters;
+        problem.set_low_order(false);
+        if (low_ok) {
+          ok = newton_from(c);
+          if (ok)
+            how << "KINSOL Newton steady solve (" << r.newton.iters << " iterations) from the first-order scheme's steady "
+                << "state (" << low_iters << " iterations), after a CVODE warm-up to t = " << t_warm << " s";
+          else
+            r.warnings.push_back("Newton from the first-order steady state did not converge (" + r.newton.message + ")");
+        } else {
+          r.warnings.push_back("the first-order scheme's Newton did not converge (" + r.newton.message + ")");
+        }
+      }
+      if (!ok) {
         // Globalisation: pseudo-transient continuation, i.e. CVODE on dc/dt = G(c) (the steady
         // equations, no delay), whose steps grow without bound as G -> 0; then Newton again.
         r.warnings.push_back("Newton from the warm-up state did not converge (" + r.newton.message +

@@ -60,6 +60,15 @@ inline double albada_slope(double back, double fwd) {
   return p > 0.0 ? p * (back + fwd) / (back * back + fwd * fwd) : 0.0;
 }
 
+// First-order donor-acceptor flux for w c (1-c): species 1 leaves the donor cell (below for
+// w > 0) into what room the acceptor has. Monotone and bilinear, hence smooth: the low-order
+// continuation of the steady solve uses it.
+inline double donor_acceptor_flux(double cL, double cR, double w) {
+  cL = clip01(cL);
+  cR = clip01(cR);
+  return w >= 0.0 ? w * cL * (1.0 - cR) : w * cR * (1.0 - cL);
+}
+
 inline double mc_slope(double back, double fwd) {
   if (back * fwd <= 0.0) return 0.0;
   const double m = std::min({2.0 * std::abs(back), 2.0 * std::abs(fwd), 0.5 * std::abs(back + fwd)});
@@ -655,12 +664,13 @@ void TumblerProblem::adopt_steady_state(double t, const double* c) {
 void TumblerProblem::evaluate(double t, const double* c, double* dcdt, bool steady) {
   for (std::size_t n = 0; n < n_layer_; ++n) {
     const std::size_t up = up_cell_[n], dn = dn_cell_[n];
-    sx_[n] = (up == kNone || dn == kNone) ? 0.0 : albada_slope(c[n] - c[up], c[dn] - c[n]);
+    sx_[n] = (up == kNone || dn == kNone || low_order_) ? 0.0 : albada_slope(c[n] - c[up], c[dn] - c[n]);
   }
   for (std::size_t i = 0; i < nx_; ++i) {
     const std::size_t n0 = off_[i], nc = ncol_[i];
     sy_[n0] = sy_[n0 + nc - 1] = 0.0;
-    for (std::size_t j = 1; j + 1 < nc; ++j) sy_[n0 + j] = mc_slope(c[n0 + j] - c[n0 + j - 1], c[n0 + j + 1] - c[n0 + j]);
+    for (std::size_t j = 1; j + 1 < nc; ++j)
+      sy_[n0 + j] = low_order_ ? 0.0 : mc_slope(c[n0 + j] - c[n0 + j - 1], c[n0 + j + 1] - c[n0 + j]);
   }
   for (std::size_t k = 0; k < nb_; ++k) cin_[k] = steady ? c[cell(outflow_column(k), 0)] : bed_value(k, t - tau_[k], t, c);
   // Column faces: along a tube only, upwind (the layer flows in +x).
@@ -684,7 +694,8 @@ void TumblerProblem::evaluate(double t, const double* c, double* dcdt, bool stea
         if (c_dep_closure_) w = closure_->w_s(st);
         if (c_dep_diffusion_) D = diffusion_->D(st);
       }
-      fy_[f0 + j] = dxi_[i] * godunov_segregation_flux(cL, cR, w) - D * K_face_[f0 + j] * (c[hi] - c[lo]);
+      const double seg = low_order_ ? donor_acceptor_flux(cL, cR, w) : godunov_segregation_flux(cL, cR, w);
+      fy_[f0 + j] = dxi_[i] * seg - D * K_face_[f0 + j] * (c[hi] - c[lo]);
     }
   }
   for (std::size_t i = 0; i < nx_; ++i)

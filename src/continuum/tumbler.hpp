@@ -77,6 +77,10 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   std::string steady_unavailable() const override;
   std::size_t conserved_row() override;
   std::vector<double> steady_box_concentrations(const double* c) const override;
+  bool set_low_order(bool on) override {
+    low_order_ = on;
+    return true;
+  }
   void adopt_steady_state(double t, const double* c) override;
   void write_fields(Hdf5File& out, double t, const double* c) const override;
   void write_pictures(const std::string& stem, double t, const double* c) const override;
@@ -165,6 +169,7 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   std::vector<FlowState> face_state_;
   std::vector<double> w_face_, D_face_, K_face_;
   bool c_dep_closure_ = false, c_dep_diffusion_ = false;
+  bool low_order_ = false;  // first order, donor-acceptor flux (steady-solve continuation only)
   // Bed bands k = 0..nb-1 (outflow column nb + k, inflow column nb - 1 - k).
   std::vector<double> Q_, tau_, r_face_, phi_face_;
   std::vector<std::vector<double>> initial_band_;  // initial bed along each band, uniform in s

@@ -427,3 +427,32 @@ TEST(Tumbler, SegregationFasterThanFreeFallIsWarnedAbout) {
   auto main = load_main({});
   EXPECT_FALSE(has(main->problem->warnings()));
 }
+
+TEST(TumblerSteady, HighPecletSteadyStateByFirstOrderContinuation) {
+  // rheology-size at r = 0.9 (layer Pe ~ 4e3): Newton on the second-order scheme fails (its
+  // limiters switch in the one tube that holds the front), the first-order donor-acceptor scheme
+  // converges, and Newton from its root finds the second-order steady state. That state is a
+  // fixed point of the delay system: half a revolution from it moves c by little.
+  auto L = load_main({"species2.rho=2500", "species2.d=2.7e-3"});
+  const auto r = run_continuum(*L->problem, L->numerics);
+  std::printf("r = 0.9: %s; IS %.6f\n", r.path.c_str(), r.IS_steady);
+  ASSERT_TRUE(r.newton.converged) << r.newton.message;
+  EXPECT_NE(r.path.find("from the first-order scheme's steady state"), std::string::npos) << r.path;
+  EXPECT_LT(r.mass_error, 1e-12);
+  EXPECT_GE(*std::min_element(r.c_final.begin(), r.c_final.end()), -1e-12);  // the conservative repair, to round-off
+  EXPECT_LE(*std::max_element(r.c_final.begin(), r.c_final.end()), 1.0 + 1e-12);
+  auto& T = tumbler(*L);
+  T.adopt_steady_state(0.0, r.c_final.data());
+  IntegratorOptions io;
+  io.rtol = 1e-6;
+  io.atol = 1e-9;
+  io.max_step = T.max_step();
+  CvodeIntegrator cv(T, r.c_final, 0.0, io);
+  cv.advance_to(0.5 * period(*L));
+  double drift = 0.0;
+  for (std::size_t i = 0; i < r.c_final.size(); ++i) drift = std::max(drift, std::abs(cv.state()[i] - r.c_final[i]));
+  const double IS_T = intensity_of_segregation(T.box_concentrations(0.5 * period(*L), cv.state())).IS;
+  std::printf("half a revolution from the root: max|dc| %.3g, IS %.6f\n", drift, IS_T);
+  EXPECT_LT(drift, 1e-5);
+  EXPECT_NEAR(IS_T, r.IS_steady, 1e-6);
+}
