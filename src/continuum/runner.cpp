@@ -167,7 +167,31 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
         repair_bounds(c, sys.mass_weights(), stencil);  // below the solve's accuracy; conservative
         return true;
       };
-      std::vector<double> c(cv.state(), cv.state() + sys.size());
+      // Pseudo-transient continuation: CVODE on dc/dt = G(c) (the steady equations, no delay),
+      // whose steps grow without bound as G -> 0. Returns max|G|/lambda at the end.
+      auto pseudo_transient = [&](std::vector<double>& c) {
+        IntegratorOptions po = io;
+        po.max_step = 0.0;
+        CvodeIntegrator pt(*steady, c, 0.0, po);
+        const double tau_max = 1e6 / lambda;
+        std::vector<double> g(sys.size());
+        auto residual_of = [&](const double* x) {
+          steady->rhs(0.0, x, g.data());
+          double m = 0.0;
+          for (double d : g) m = std::max(m, std::abs(d) / lambda);
+          return m;
+        };
+        double res = INFINITY;
+        // A state where BDF takes huge steps but G stays above tolerance is a limiter limit cycle, not a root.
+        while (pt.time() < tau_max && res > so.ftol && pt.stats().steps < kPseudoSteps) {
+          pt.step(tau_max);
+          res = residual_of(pt.state());
+        }
+        r.pseudo += pt.stats();
+        c.assign(pt.state(), pt.state() + sys.size());
+        return res;
+      };
+      std::vector<double> c(cv.state(), cv.state() + sys.size()), low_root;
       std::ostringstream how;
       bool ok = newton_from(c);
       if (!ok) {
@@ -193,14 +217,28 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
                              "); continued from the steady state of the first-order scheme");
         c.assign(cv.state(), cv.state() + sys.size());
         so.setup_every = 1;
-        const bool low_ok = newton_from(c);
-        const long low_iters = r.newton.iters;
+        bool low_ok = newton_from(c);
+        std::ostringstream low_how;
+        low_how << r.newton.iters << " Newton iterations";
+        if (!low_ok) {  // the first-order equations are smooth: pseudo-time reaches their root
+          c.assign(cv.state(), cv.state() + sys.size());
+          low_ok = pseudo_transient(c) <= so.ftol || newton_from(c);
+          low_how.str("");
+          low_how << "pseudo-transient, " << r.pseudo.steps << " steps";
+        }
         problem.set_low_order(false);
         if (low_ok) {
+          low_root = c;
           ok = newton_from(c);
+          if (!ok) {
+            c = low_root;
+            so.setup_every = 5;
+            ok = newton_from(c);
+            so.setup_every = 1;
+          }
           if (ok)
             how << "KINSOL Newton steady solve (" << r.newton.iters << " iterations) from the first-order scheme's steady "
-                << "state (" << low_iters << " iterations), after a CVODE warm-up to t = " << t_warm << " s";
+                << "state (" << low_how.str() << "), after a CVODE warm-up to t = " << t_warm << " s";
           else
             r.warnings.push_back("Newton from the first-order steady state did not converge (" + r.newton.message + ")");
         } else {
@@ -212,26 +250,10 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
         // equations, no delay), whose steps grow without bound as G -> 0; then Newton again.
         r.warnings.push_back("Newton from the warm-up state did not converge (" + r.newton.message +
                              "); used pseudo-transient continuation on the steady equations");
-        c.assign(cv.state(), cv.state() + sys.size());
-        IntegratorOptions po = io;
-        po.max_step = 0.0;
-        CvodeIntegrator pt(*steady, c, 0.0, po);
-        const double tau_max = 1e6 / lambda;
-        std::vector<double> g(sys.size());
-        auto residual_of = [&](const double* x) {
-          steady->rhs(0.0, x, g.data());
-          double m = 0.0;
-          for (double d : g) m = std::max(m, std::abs(d) / lambda);
-          return m;
-        };
-        double res = INFINITY;
-        // A state where BDF takes huge steps but G stays above tolerance is a limiter limit cycle, not a root.
-        while (pt.time() < tau_max && res > so.ftol && pt.stats().steps < kPseudoSteps) {
-          pt.step(tau_max);
-          res = residual_of(pt.state());
-        }
-        r.pseudo = pt.stats();
-        c.assign(pt.state(), pt.state() + sys.size());
+        // From the first-order root when there is one: it is closer than the warm-up state.
+        if (low_root.empty()) c.assign(cv.state(), cv.state() + sys.size());
+        else c = low_root;
+        const double res = pseudo_transient(c);
         if (res <= so.ftol) {
           // Converged in pseudo-time: mass is conserved by BDF and bounds by the projection.
           r.newton.converged = true;
