@@ -6,6 +6,8 @@
 // The model does not vanish as r -> 1 (it was fitted on r = 0.5...0.75); it is set to zero for
 // species of equal size, and warns outside the fitted range.
 // Validity: plane shear of a small tracer in large spheres, r in [0.35, 0.75], I in [0.1, 1.4].
+// Magnitude: with the thesis' A = 2.6 the built-in DEM's size intruders segregate 225-1035x more
+// slowly than this predicts; the DEM fits A ~ 0.004-0.008 (validation/fit/size_intruder_check.md).
 #include "models/closure.hpp"
 #include "models/closure_checks.hpp"
 #include "models/rheology_terms.hpp"

@@ -17,6 +17,10 @@ inline std::string free_fall_warning(double w_max, double g_n, double d_large, c
   os << "the closure gives |w_s| up to " << std::abs(w_max) << " m/s, V_s = |w_s|/sqrt(g_n d_large) = " << Vs
      << " > 1: faster than free fall over one grain, which no measurement shows (V_s ~ 1e-3...1e-1); the result is a "
         "property of the closure (" << closure_terms << "), not of the mixture (see models/NOTES.md, physics doubt 1)";
+  if (closure_terms.find("Eq. 6-9") != std::string::npos)
+    os << "; the built-in DEM measures V_s = 0.02-0.09 for size intruders at r = 0.5-0.67 and fits A ~ 0.004 (full "
+          "gravity) to 0.008 (modified gravity) instead of 2.6 (validation/fit/size_intruder_check.md): try --set "
+          "closure.A=0.004";
   return os.str();
 }
 
