@@ -4,6 +4,8 @@
 // run to seconds; every tolerance is either the requirement's or the run's own standard error.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 
 #include "scene_runner.hpp"
@@ -83,6 +85,11 @@ TEST(ShearCellDem, HeavyIntrudersSinkLightOnesRise) {
     EXPECT_GE(num(j, "intruders_fitted"), 4);
     if (std::string(rho) == "5200") EXPECT_LT(w, -3.0 * se) << "heavy: w = " << w << " +- " << se;
     else EXPECT_GT(w, 3.0 * se) << "light: w = " << w << " +- " << se;
+    // The fixed-window estimator (every intruder, 10 strains) sees the same drift.
+    const double ww = num(j, "segregation_velocity_window"), wse = num(j, "segregation_velocity_window_se");
+    std::printf("rho %s: in-core tracks %.4g +- %.2g m/s, fixed window %.4g +- %.2g m/s\n", rho, w, se, ww, wse);
+    if (std::string(rho) == "5200") EXPECT_LT(ww, -3.0 * wse);
+    else EXPECT_GT(ww, 3.0 * wse);
   }
 }
 

@@ -74,6 +74,9 @@ void declare(Schema& s) {
   s.add(real_key("intruder.fit_from_strain", "-", 4.0, 0.0, 1e6, "strain before the segregation-velocity fit may start"));
   s.add(real_key("intruder.min_fit_strain", "-", 0.5, 0.0, 1e6,
                  "an intruder's in-core track must last this strain to enter the fit"));
+  s.add(real_key("intruder.window_strain", "-", 10.0, 0.0, 1e6,
+                 "second estimator: each intruder's slope of y(t) over this strain from fit_from_strain, in the core "
+                 "or not (no selection of tracks, unbiased when diffusion dominates the drift); 0 = off"));
   declare_material_table(s, "intruder", "intruder material");
   declare_stiffness(s);
 }
@@ -543,6 +546,30 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
       ws_se = slope_se[0];
     }
   }
+  // Fixed-window estimator: the first one keeps only tracks that stay in the core, which favours
+  // intruders that wander towards the nearer core edge early (+0.009 m/s for an r = 1 control
+  // under full gravity, validation/fit/size_intruder_check.md); this one keeps every intruder.
+  const double t_win = c.real("intruder.window_strain") / gamma_nom;
+  std::vector<double> win_slopes;
+  if (t_win > 0.0)
+    for (int q = 0; q < n_intr; ++q) {
+      std::vector<double> tt, yy;
+      for (std::size_t k = 0; k < ns; ++k)
+        if (t[k] >= t_fit0 && t[k] <= t_fit0 + t_win) {
+          tt.push_back(t[k]);
+          yy.push_back(intr_y[k * n_intr + q]);
+        }
+      if (tt.size() >= 5) win_slopes.push_back(fit_line(tt, yy).slope);
+    }
+  double ww = kNaN, ww_se = kNaN;
+  if (win_slopes.size() >= 2) {
+    ww = 0;
+    for (double v : win_slopes) ww += v;
+    ww /= win_slopes.size();
+    double var = 0;
+    for (double v : win_slopes) var += (v - ww) * (v - ww);
+    ww_se = std::sqrt(var / (win_slopes.size() - 1) / win_slopes.size());
+  }
   if (n_intr > 0) {
     out.write("/shear_cell/intruders/y", intr_y, ns, n_intr, "m", "intruder heights per sample");
     out.write("/shear_cell/intruders/core_bottom", core_lo_s, "m", "lower edge of the core per sample");
@@ -552,6 +579,12 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
     out.write("/shear_cell/intruders/track_end", track_t1, "s", "end of each fitted track");
     out.attr("/shear_cell/intruders/slopes", "mean", ws);
     out.attr("/shear_cell/intruders/slopes", "se", ws_se);
+    if (!win_slopes.empty()) {
+      out.write("/shear_cell/intruders/window_slopes", win_slopes, "m/s",
+                "dy/dt of each intruder over the fixed window (intruder.window_strain from fit_from_strain)");
+      out.attr("/shear_cell/intruders/window_slopes", "mean", ww);
+      out.attr("/shear_cell/intruders/window_slopes", "se", ww_se);
+    }
   }
   // Steady-window profiles.
   std::vector<double> py(n_bins), pvx(n_bins, kNaN), pphi(n_bins, kNaN), pT(n_bins, kNaN);
@@ -613,6 +646,9 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   j["segregation_velocity"] = ws;  // signed dy/dt, m/s (< 0: sinking)
   j["segregation_velocity_se"] = ws_se;
   j["intruders_fitted"] = static_cast<long>(slopes.size());
+  j["segregation_velocity_window"] = std::isnan(ww) ? nlohmann::json(nullptr) : nlohmann::json(ww);
+  j["segregation_velocity_window_se"] = std::isnan(ww_se) ? nlohmann::json(nullptr) : nlohmann::json(ww_se);
+  j["window_strain"] = c.real("intruder.window_strain");
   j["segregation_velocity_scaled"] = std::abs(ws) / sqrt_gd;
   // Fig. 4.5(b): |v_s|/sqrt(g d) rescaled by the density scaling of Eq. 4-7, sqrt(rho)/(rho - 1).
   j["segregation_velocity_rescaled"] =
@@ -631,9 +667,18 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   j["stiffness_factor"] = factor;
   j["units"] = {{"pressure", "Pa"}, {"pressure_se", "Pa"}, {"pressure_bottom", "Pa"}, {"pressure_core", "Pa"},
                 {"gap", "m"}, {"temperature", "m^2/s^2"}, {"shear_rate", "1/s"}, {"shear_rate_nominal", "1/s"},
-                {"segregation_velocity", "m/s"}, {"segregation_velocity_se", "m/s"}, {"dt", "s"},
+                {"segregation_velocity", "m/s"}, {"segregation_velocity_se", "m/s"}, {"segregation_velocity_window", "m/s"},
+                {"segregation_velocity_window_se", "m/s"}, {"dt", "s"},
                 {"wall_time", "s"}, {"pressure_set", "Pa"}, {"pressure_bottom_expected", "Pa"}};
   j["warnings"] = warnings;
+  if (!std::isnan(ww) && !std::isnan(ws) && std::abs(ww - ws) > 3.0 * std::hypot(ww_se, ws_se)) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "the in-core-track estimate (" << ws << " m/s) and the fixed-window one (" << ww << " +- " << ww_se
+       << " m/s) differ by more than 3 SE: when diffusion dominates the drift, tracks that leave the core early are "
+          "selected; prefer segregation_velocity_window";
+    j["warnings"].push_back(os.str());
+  }
   if (!slopes.empty() && slopes.size() < 3)
     j["warnings"].push_back("only " + std::to_string(slopes.size()) +
                             " intruder tracks were long enough to fit: run longer or lower intruder.min_fit_strain");
