@@ -533,19 +533,22 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
     track_t0[q] = tt.front();
     track_t1[q] = tt.back();
   }
-  double ws = kNaN, ws_se = kNaN;
-  if (!slopes.empty()) {
-    ws = 0;
-    for (double v : slopes) ws += v;
-    ws /= slopes.size();
-    if (slopes.size() >= 2) {
+  // Mean over the (independent) intruders and its standard error from their spread.
+  auto mean_se = [](const std::vector<double>& v) {
+    std::pair<double, double> m{kNaN, kNaN};
+    if (v.empty()) return m;
+    m.first = 0;
+    for (double x : v) m.first += x;
+    m.first /= static_cast<double>(v.size());
+    if (v.size() >= 2) {
       double var = 0;
-      for (double v : slopes) var += (v - ws) * (v - ws);
-      ws_se = std::sqrt(var / (slopes.size() - 1) / slopes.size());
-    } else {
-      ws_se = slope_se[0];
+      for (double x : v) var += (x - m.first) * (x - m.first);
+      m.second = std::sqrt(var / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
     }
-  }
+    return m;
+  };
+  auto [ws, ws_se] = mean_se(slopes);
+  if (slopes.size() == 1) ws_se = slope_se[0];
   // Fixed-window estimator: the first one keeps only tracks that stay in the core, which favours
   // intruders that wander towards the nearer core edge early (+0.009 m/s for an r = 1 control
   // under full gravity, validation/fit/size_intruder_check.md); this one keeps every intruder.
@@ -561,15 +564,7 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
         }
       if (tt.size() >= 5) win_slopes.push_back(fit_line(tt, yy).slope);
     }
-  double ww = kNaN, ww_se = kNaN;
-  if (win_slopes.size() >= 2) {
-    ww = 0;
-    for (double v : win_slopes) ww += v;
-    ww /= win_slopes.size();
-    double var = 0;
-    for (double v : win_slopes) var += (v - ww) * (v - ww);
-    ww_se = std::sqrt(var / (win_slopes.size() - 1) / win_slopes.size());
-  }
+  auto [ww, ww_se] = win_slopes.size() >= 2 ? mean_se(win_slopes) : std::pair<double, double>{kNaN, kNaN};
   if (n_intr > 0) {
     out.write("/shear_cell/intruders/y", intr_y, ns, n_intr, "m", "intruder heights per sample");
     out.write("/shear_cell/intruders/core_bottom", core_lo_s, "m", "lower edge of the core per sample");
