@@ -248,8 +248,9 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
       if (!ok) {
         // Globalisation: pseudo-transient continuation, i.e. CVODE on dc/dt = G(c) (the steady
         // equations, no delay), whose steps grow without bound as G -> 0; then Newton again.
-        r.warnings.push_back("Newton from the warm-up state did not converge (" + r.newton.message +
-                             "); used pseudo-transient continuation on the steady equations");
+        r.warnings.push_back("Newton did not converge (" + r.newton.message + "); used pseudo-transient continuation on the " +
+                             std::string(low_root.empty() ? "steady equations from the warm-up state"
+                                                          : "steady equations from the first-order steady state"));
         // From the first-order root when there is one: it is closer than the warm-up state.
         if (low_root.empty()) c.assign(cv.state(), cv.state() + sys.size());
         else c = low_root;
