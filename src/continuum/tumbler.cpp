@@ -35,9 +35,10 @@ void declare_tumbler_keys(Schema& s) {
   s.add(real_key("flow.shear_rate", "1/s", std::nullopt, 0.0, 1e5, "layer shear rate; unset: Eq. 3-3 from the angles", true));
   s.add(real_key("flow.M", "-", 1.36, 0.0, 100.0, "constant M of Eq. 3-3 (Chou & Lee)", true));
   s.add(real_key("flow.packing_fraction", "-", 0.55, 0.3, 0.74, "solid fraction for the lithostatic layer pressure"));
-  s.add(int_key("numerics.cells_along", 56, 4, 100000,
+  s.add(int_key("numerics.cells_along", std::nullopt, 4, 100000,
                 "layer columns along the surface (equal widths in xi = x/L); a multiple of 2 x cells_across, so that every "
-                "streamtube meets the layer bottom at a column face"));
+                "streamtube meets the layer bottom at a column face; unset: 2 x cells_across (finer columns barely "
+                "change the steady IS, validation/tumbler/NOTES.md)"));
   s.add(int_key("numerics.cells_across", 28, 2, 100000,
                 "streamtubes across the layer (cells across it at xi = 0, of equal thickness there)"));
   s.add(int_key("numerics.history_per_revolution", 50, 4, 1000000,
@@ -111,7 +112,8 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
            "the flowing layer (delta0 = L sqrt(omega/gamma_dot) = " + fmt(delta0_) + " m) would be deeper than the fill (" +
                fmt(depth) + " m): lower the rotation rate, raise the shear rate or the fill");
 
-  const long nx = c.integer("numerics.cells_along"), ny = c.integer("numerics.cells_across");
+  const long ny = c.integer("numerics.cells_across");
+  const long nx = c.given("numerics.cells_along") ? c.integer("numerics.cells_along") : 2 * ny;
   if (nx % (2 * ny) != 0)
     c.fail("numerics.cells_along",
            "must be a multiple of 2 x numerics.cells_across = " + std::to_string(2 * ny) +

@@ -332,6 +332,16 @@ TEST(TumblerSteady, NewtonRootIsAFixedPointOfTheDelaySystem) {
   EXPECT_NEAR(IS_T, r.IS_steady, 1e-6);
 }
 
+TEST(TumblerSteady, ColumnsDefaultToTwicePerStreamtube) {
+  // cells_along unset (as in cases/tumbler.toml): 2 x cells_across, the finest grid whose every
+  // tube meets the bottom at a column face; a count that is not a multiple is an input error.
+  auto L = load_main({"numerics.cells_across=20"});
+  EXPECT_EQ(tumbler(*L).cells_along(), 40u);
+  EXPECT_EQ(tumbler(*L).cells_across(), 20u);
+  EXPECT_EQ(tumbler(*load_main({})).cells_along(), 56u);
+  EXPECT_THROW(load_main({"numerics.cells_across=20", "numerics.cells_along=50"}), InputError);
+}
+
 TEST(TumblerSteady, MainCaseSteadyISConvergesAtSecondOrderAndDefaultIsWithinOnePercent) {
   // The default main job (cases/tumbler.toml, rheology) on 28 x 14, 56 x 28 (default) and
   // 112 x 56 streamtube cells. The three give the observed order p; Richardson extrapolation
