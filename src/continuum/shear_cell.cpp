@@ -78,13 +78,7 @@ class ShearCell final : public ContinuumProblem, public FvSystem {
       I_max_ = std::max(I_max_, s.inertia);
     }
     warnings_.insert(warnings_.end(), validity.begin(), validity.end());
-    {
-      double w_max = 0.0;
-      for (double w : w_face_) w_max = std::max(w_max, std::abs(w));
-      std::string terms;
-      for (const auto& t : closure_->terms()) terms += (terms.empty() ? "" : "; ") + t;
-      if (auto w = free_fall_warning(w_max, mix_.g, mix_.d_large(), terms); !w.empty()) warnings_.push_back(w);
-    }
+    if (auto w = free_fall_warning(w_face_, mix_.g, mix_.d_large(), closure_->terms()); !w.empty()) warnings_.push_back(w);
     c_dep_closure_ = closure_->depends_on_c();
     c_dep_diffusion_ = diffusion_->depends_on_c();
     mid_ = face_state_[n_ / 2];

@@ -176,15 +176,9 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
       I_max_ = std::max(I_max_, s.inertia);
     }
   warnings_.insert(warnings_.end(), validity.begin(), validity.end());
-  {
-    double w_max = 0.0;
-    for (double w : w_face_) w_max = std::max(w_max, std::abs(w));
-    std::string terms;
-    for (const auto& t : closure_->terms()) terms += (terms.empty() ? "" : "; ") + t;
-    auto w = free_fall_warning(w_max, g_n, mix_.d_large(), terms);
-    if (!w.empty())
-      warnings_.push_back(w + "; here it is " + fmt(w_max / (gdot_ * delta0_)) + " x the layer's surface speed gamma_dot delta0");
-  }
+  if (auto w = free_fall_warning(w_face_, g_n, mix_.d_large(), closure_->terms()); !w.empty())
+    warnings_.push_back(w + "; here it is " + fmt(max_abs(w_face_) / (gdot_ * delta0_)) +
+                        " x the layer's surface speed gamma_dot delta0");
   c_dep_closure_ = closure_->depends_on_c();
   c_dep_diffusion_ = diffusion_->depends_on_c();
   {
@@ -380,9 +374,6 @@ void TumblerProblem::build_grid() {
     off_[i + 1] = off_[i] + ncol_[i];
   }
   n_layer_ = off_[nx_];
-  cell_col_.resize(n_layer_);
-  for (std::size_t i = 0; i < nx_; ++i)
-    for (std::size_t j = 0; j < ncol_[i]; ++j) cell_col_[cell(i, j)] = i;
 
   // Exact areas: the region between two streamlines is the difference of two clipped
   // semicircle integrals, delta0 L int sqrt(max(0, a^2 - xi^2)) dxi with a^2 = 1 - s.
@@ -409,7 +400,6 @@ void TumblerProblem::build_grid() {
   // Column faces: psi flux of tube t through face i is (omega L / 2) (min(s_{t+1}, s_b) - s_t).
   U_.clear();
   xf_up_.clear();
-  xf_dn_.clear();
   left_face_.assign(n_layer_, kNone);
   right_face_.assign(n_layer_, kNone);
   up_cell_.assign(n_layer_, kNone);
@@ -424,7 +414,6 @@ void TumblerProblem::build_grid() {
       const std::size_t f = U_.size();
       U_.push_back(k_psi * (std::min(s_f_[t + 1], sb) - s_f_[t]));
       xf_up_.push_back(up);
-      xf_dn_.push_back(dn);
       right_face_[up] = left_face_[dn] = f;
       dn_cell_[up] = dn;
       up_cell_[dn] = up;

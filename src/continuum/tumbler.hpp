@@ -158,10 +158,9 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   std::vector<double> xi_f_, xi_c_, dxi_, s_f_, u_f_;  // column faces, centres, widths; streamlines s_t = 1 - u_t^2
   std::vector<std::size_t> ncol_, off_;                // cells per column, first cell of each column
   std::vector<double> cell_measure_;                   // cell area / L (m)
-  std::vector<std::size_t> cell_col_;                  // column of each cell
-  // Column faces along the tubes: psi flux U > 0 (downstream), upstream and downstream cell.
+  // Column faces along the tubes: psi flux U > 0 (downstream) and the upstream cell.
   std::vector<double> U_;
-  std::vector<std::size_t> xf_up_, xf_dn_;
+  std::vector<std::size_t> xf_up_;
   std::vector<std::size_t> left_face_, right_face_;    // per cell: its column faces, kNone at a tube end
   std::vector<std::size_t> up_cell_, dn_cell_;         // per cell: tube neighbours, kNone at a tube end
   std::vector<double> Vb_;                             // per column: psi flux up through the bottom

@@ -122,11 +122,7 @@ CvodeIntegrator::CvodeIntegrator(FvSystem& sys, const std::vector<double>& c0, d
   m.jac = std::make_unique<ColouredJacobian>(sys.jacobian_pattern());
   m.f0.resize(sys.size());
   m.A.reset(SUNSparseMatrix(n, n, static_cast<sunindextype>(m.jac->pattern().nnz()), CSC_MAT, ctx));
-  m.LS.reset(SUNLinSol_KLU(m.y.get(), m.A.get(), ctx));
-  if (!m.A || !m.LS) throw NumericalError("cannot create the sparse matrix or the KLU solver");
-  // AMD, not SUNDIALS' default COLAMD: on the tumbler's pattern (the bed couples mirror cells
-  // across the layer) it leaves less fill; the 112 x 56 steady solve runs 1.7x faster.
-  if (SUNLinSol_KLUSetOrdering(m.LS.get(), 0) != SUNLS_SUCCESS) throw NumericalError("KLU: cannot select the AMD ordering");
+  m.LS = sundials::klu_solver(m.y.get(), m.A.get(), ctx);
   m.mem.reset(CVodeCreate(CV_BDF, ctx));
   void* mem = m.mem.get();
   check(CVodeSetErrHandlerFn(mem, &Impl::err_cb, &m), "CVodeSetErrHandlerFn");

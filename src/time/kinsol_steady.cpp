@@ -163,11 +163,7 @@ SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights,
   std::copy(c.begin(), c.end(), N_VGetArrayPointer(u.get()));
   N_VConst(1.0, scale.get());
   MatrixPtr A(SUNSparseMatrix(nn, nn, static_cast<sunindextype>(p.full.nnz()), CSC_MAT, raw_ctx));
-  SolverPtr LS(SUNLinSol_KLU(u.get(), A.get(), raw_ctx));
-  if (!A || !LS) throw NumericalError("cannot create the sparse matrix or the KLU solver");
-  // AMD, not SUNDIALS' default COLAMD: on the tumbler's pattern (the bed couples mirror cells
-  // across the layer) it leaves less fill; the 112 x 56 steady solve runs 1.7x faster.
-  if (SUNLinSol_KLUSetOrdering(LS.get(), 0) != SUNLS_SUCCESS) throw NumericalError("KLU: cannot select the AMD ordering");
+  SolverPtr LS = sundials::klu_solver(u.get(), A.get(), raw_ctx);
   KinsolPtr mem(KINCreate(raw_ctx));
   void* km = mem.get();
   check(KINSetErrHandlerFn(km, &Problem::err_cb, &p), "KINSetErrHandlerFn");

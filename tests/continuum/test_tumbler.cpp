@@ -297,6 +297,25 @@ std::unique_ptr<LoadedCase> load_main(std::vector<std::string> sets) {
   for (const auto& s : sets) o.push_back(parse_override(s));
   return load_continuum_case(RawCase::from_file(kMainCase), o);
 }
+
+// Time integration of the full delay system from a steady root (with a bed that has held it
+// forever) to time t: the largest change of c and the IS then.
+struct RootDrift {
+  double max_dc = 0.0, IS = 0.0;
+};
+RootDrift drift_from_root(TumblerProblem& T, const std::vector<double>& root, double t, double rtol, double atol) {
+  T.adopt_steady_state(0.0, root.data());
+  IntegratorOptions io;
+  io.rtol = rtol;
+  io.atol = atol;
+  io.max_step = T.max_step();
+  CvodeIntegrator cv(T, root, 0.0, io);
+  cv.advance_to(t);
+  RootDrift d;
+  for (std::size_t i = 0; i < root.size(); ++i) d.max_dc = std::max(d.max_dc, std::abs(cv.state()[i] - root[i]));
+  d.IS = intensity_of_segregation(T.box_concentrations(t, cv.state())).IS;
+  return d;
+}
 }  // namespace
 
 TEST(TumblerSteady, NewtonRootIsAFixedPointOfTheDelaySystem) {
@@ -314,22 +333,11 @@ TEST(TumblerSteady, NewtonRootIsAFixedPointOfTheDelaySystem) {
   EXPECT_LE(*std::max_element(r.c_final.begin(), r.c_final.end()), 1.0);
   EXPECT_GT(r.IS_steady, 0.1);  // segregated: w_s delta0 / D ~ 22
 
-  auto& T = tumbler(*L);
-  T.adopt_steady_state(0.0, r.c_final.data());
-  IntegratorOptions io;
-  io.rtol = 1e-8;
-  io.atol = 1e-11;
-  io.max_step = T.max_step();
-  CvodeIntegrator cv(T, r.c_final, 0.0, io);
-  const double Tp = period(*L);
-  cv.advance_to(Tp);
-  double drift = 0.0;
-  for (std::size_t i = 0; i < r.c_final.size(); ++i) drift = std::max(drift, std::abs(cv.state()[i] - r.c_final[i]));
-  const double IS_T = intensity_of_segregation(T.box_concentrations(Tp, cv.state())).IS;
-  std::printf("steady root: IS %.8f, after one revolution of the delay system %.8f, max|dc| %.3g\n", r.IS_steady, IS_T,
-              drift);
-  EXPECT_LT(drift, 1e-5);
-  EXPECT_NEAR(IS_T, r.IS_steady, 1e-6);
+  const RootDrift d = drift_from_root(tumbler(*L), r.c_final, period(*L), 1e-8, 1e-11);
+  std::printf("steady root: IS %.8f, after one revolution of the delay system %.8f, max|dc| %.3g\n", r.IS_steady, d.IS,
+              d.max_dc);
+  EXPECT_LT(d.max_dc, 1e-5);
+  EXPECT_NEAR(d.IS, r.IS_steady, 1e-6);
 }
 
 TEST(TumblerSteady, ColumnsDefaultToTwicePerStreamtube) {
@@ -451,18 +459,8 @@ TEST(TumblerSteady, HighPecletSteadyStateByFirstOrderContinuation) {
   EXPECT_LT(r.mass_error, 1e-12);
   EXPECT_GE(*std::min_element(r.c_final.begin(), r.c_final.end()), -1e-12);  // the conservative repair, to round-off
   EXPECT_LE(*std::max_element(r.c_final.begin(), r.c_final.end()), 1.0 + 1e-12);
-  auto& T = tumbler(*L);
-  T.adopt_steady_state(0.0, r.c_final.data());
-  IntegratorOptions io;
-  io.rtol = 1e-6;
-  io.atol = 1e-9;
-  io.max_step = T.max_step();
-  CvodeIntegrator cv(T, r.c_final, 0.0, io);
-  cv.advance_to(0.5 * period(*L));
-  double drift = 0.0;
-  for (std::size_t i = 0; i < r.c_final.size(); ++i) drift = std::max(drift, std::abs(cv.state()[i] - r.c_final[i]));
-  const double IS_T = intensity_of_segregation(T.box_concentrations(0.5 * period(*L), cv.state())).IS;
-  std::printf("half a revolution from the root: max|dc| %.3g, IS %.6f\n", drift, IS_T);
-  EXPECT_LT(drift, 1e-5);
-  EXPECT_NEAR(IS_T, r.IS_steady, 1e-6);
+  const RootDrift d = drift_from_root(tumbler(*L), r.c_final, 0.5 * period(*L), 1e-6, 1e-9);
+  std::printf("half a revolution from the root: max|dc| %.3g, IS %.6f\n", d.max_dc, d.IS);
+  EXPECT_LT(d.max_dc, 1e-5);
+  EXPECT_NEAR(d.IS, r.IS_steady, 1e-6);
 }
