@@ -34,7 +34,7 @@ void list_laws(const char* kind) {
 
 int list_all() {
   std::cout << "DEM scenes (scene.kind):\n";
-  for (const auto& [name, s] : dem::SceneRegistry::all()) std::cout << "  " << name << "  " << s.description << "\n";
+  for (const auto& [name, s] : dem::SceneRegistry::instance().entries()) std::cout << "  " << name << "  " << s.description << "\n";
   list_laws<dem::NormalLawRegistry>("normal contact laws (dem.normal_law)");
   list_laws<dem::TangentialLawRegistry>("tangential contact laws (dem.tangential_law)");
   list_laws<dem::BridgeLawRegistry>("liquid-bridge laws (dem.bridge_law; parameters in [bridge])");
@@ -62,7 +62,7 @@ int run_dem() {
     throw InputError("restart checkpoint '" + opt.restart + "' (from --restart) does not exist");
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
 
-  const dem::Scene& scene = dem::SceneRegistry::all().at(c.str("scene.kind"));
+  const dem::Scene& scene = dem::SceneRegistry::instance().get(c.str("scene.kind"));
   if ((!opt.restart.empty() || !opt.checkpoint.empty()) && !scene.runs_in_time)
     throw InputError("scene '" + scene.name + "' is not a time-stepped run: --restart and --checkpoint do not apply");
   dem::SceneContext ctx;

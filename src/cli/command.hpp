@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/registry.hpp"
+
 namespace segflow::cli {
 
 struct Command {
@@ -15,16 +17,7 @@ struct Command {
   std::function<std::function<int()>(CLI::App& sub)> setup;
 };
 
-class Commands {
- public:
-  static std::map<std::string, Command>& all() {
-    static std::map<std::string, Command> c;
-    return c;
-  }
-  struct Registration {
-    explicit Registration(Command c) { all()[c.name] = std::move(c); }
-  };
-};
+using Commands = NamedRegistry<Command>;
 
 // Options shared by `segflow --case ...` and `segflow run --case ...`.
 struct RunOptions {

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   cli::RunOptions top;
   cli::add_run_options(app, top, false);
   std::vector<std::pair<CLI::App*, std::function<int()>>> actions;
-  for (auto& [name, cmd] : cli::Commands::all()) {
+  for (auto& [name, cmd] : cli::Commands::instance().entries()) {
     CLI::App* sub = app.add_subcommand(name, cmd.description);
     actions.emplace_back(sub, cmd.setup(*sub));
   }

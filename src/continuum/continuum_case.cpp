@@ -5,22 +5,6 @@
 
 namespace segflow {
 
-GeometryRegistry& GeometryRegistry::instance() {
-  static GeometryRegistry r;
-  return r;
-}
-
-const GeometryEntry* GeometryRegistry::find(const std::string& name) const {
-  auto it = entries_.find(name);
-  return it == entries_.end() ? nullptr : &it->second;
-}
-
-std::vector<std::string> GeometryRegistry::names() const {
-  std::vector<std::string> out;
-  for (const auto& [n, _] : entries_) out.push_back(n);
-  return out;
-}
-
 Schema continuum_schema(const std::string& geometry, const std::string& closure, const std::string& diffusion) {
   Schema s;
   s.add_table_doc("case", "Free-form description of the case.");

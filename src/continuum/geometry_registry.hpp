@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "continuum/problem.hpp"
+#include "core/registry.hpp"
 
 namespace segflow {
 
@@ -35,18 +36,6 @@ struct GeometryEntry {
   std::function<std::unique_ptr<ContinuumProblem>(const ProblemInputs&)> make;
 };
 
-class GeometryRegistry {
- public:
-  static GeometryRegistry& instance();
-  void add(GeometryEntry e) { entries_[e.name] = std::move(e); }
-  const GeometryEntry* find(const std::string& name) const;
-  std::vector<std::string> names() const;
-  struct Registration {
-    explicit Registration(GeometryEntry e) { GeometryRegistry::instance().add(std::move(e)); }
-  };
-
- private:
-  std::map<std::string, GeometryEntry> entries_;
-};
+using GeometryRegistry = NamedRegistry<GeometryEntry>;
 
 }  // namespace segflow

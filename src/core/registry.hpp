@@ -9,73 +9,86 @@
 #include <string>
 #include <vector>
 #include <cstdio>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/params.hpp"
 
 namespace segflow {
 
-template <class Base, class... Args>
-class Registry {
+// The one registry template: entries of any plugin kind, keyed by `Entry::name`, added from
+// their own file by a static `Registration`. Every plugin kind (closures, diffusion models,
+// contact laws, geometries, DEM scenes, subcommands) is a `NamedRegistry` of its entry type.
+// Unknown names are rejected with the list of valid ones.
+template <class Entry>
+class NamedRegistry {
  public:
-  using Factory = std::function<std::unique_ptr<Base>(const ParamValues&, Args...)>;
-
-  struct Entry {
-    std::string name;
-    std::string description;  // one line, for `segflow list`
-    std::string equation;     // the model's equation, plain text
-    std::string reference;    // thesis equation numbers, e.g. "Eq. 4-9 / 5-1"
-    std::string regime;       // validity regime, plain text
-    std::vector<ParamSpec> params;
-    Factory factory;
-  };
-
-  static Registry& instance() {
-    static Registry r;
+  static NamedRegistry& instance() {
+    static NamedRegistry r;
     return r;
   }
 
-  void add(Entry e) { entries_[e.name] = std::move(e); }
-
-  bool contains(const std::string& name) const { return entries_.count(name) != 0; }
-
-  const Entry& get(const std::string& name, const SourcePos& where = {},
-                   const std::string& key = "") const {
-    auto it = entries_.find(name);
-    if (it == entries_.end())
-      throw InputError(where, key, "unknown name '" + name + "'; valid names: " + names_joined());
-    return it->second;
+  void add(Entry e) {
+    std::string key = e.name;
+    entries_.insert_or_assign(std::move(key), std::move(e));
   }
-
+  bool contains(const std::string& name) const { return entries_.count(name) != 0; }
+  const Entry* find(const std::string& name) const {
+    auto it = entries_.find(name);
+    return it == entries_.end() ? nullptr : &it->second;
+  }
+  // Throws an InputError at `where`/`key` naming the valid names when `name` is unknown.
+  const Entry& get(const std::string& name, const SourcePos& where = {}, const std::string& key = "") const {
+    if (const Entry* e = find(name)) return *e;
+    throw InputError(where, key, "unknown name '" + name + "'; valid names: " + names_joined());
+  }
   std::vector<std::string> names() const {
     std::vector<std::string> out;
     for (const auto& [n, _] : entries_) out.push_back(n);
     return out;
   }
-
   std::string names_joined() const {
     std::string s;
     for (const auto& [n, _] : entries_) s += (s.empty() ? "" : ", ") + n;
     return s;
   }
-
   const std::map<std::string, Entry>& entries() const { return entries_; }
 
-  // Builds a model after checking and defaulting its parameters.
-  std::unique_ptr<Base> create(const std::string& name, const ParamValues& given,
-                               Args... args) const {
+  // For model entries (with `params` and `factory`): builds the model after checking and
+  // defaulting its parameters.
+  template <class... Args>
+    requires requires(const Entry& e) { e.params; e.factory; }
+  auto create(const std::string& name, const ParamValues& given, Args&&... args) const {
     const Entry& e = get(name);
     ParamValues full = resolve_params(e.params, given, e.name);
-    return e.factory(full, args...);
+    return e.factory(full, std::forward<Args>(args)...);
   }
 
   struct Registration {
-    explicit Registration(Entry e) { Registry::instance().add(std::move(e)); }
+    explicit Registration(Entry e) { NamedRegistry::instance().add(std::move(e)); }
   };
 
  private:
   std::map<std::string, Entry> entries_;
 };
+
+// A parametrised model (closure, diffusion model, contact law): its entry declares the
+// equation, thesis reference, validity regime and parameters (units, defaults, ranges).
+template <class Base, class... Args>
+struct ModelEntry {
+  using Factory = std::function<std::unique_ptr<Base>(const ParamValues&, Args...)>;
+  std::string name;
+  std::string description;  // one line, for `segflow list`
+  std::string equation;     // the model's equation, plain text
+  std::string reference;    // thesis equation numbers, e.g. "Eq. 4-9 / 5-1"
+  std::string regime;       // validity regime, plain text
+  std::vector<ParamSpec> params;
+  Factory factory;
+};
+
+// Registry of parametrised models.
+template <class Base, class... Args>
+using Registry = NamedRegistry<ModelEntry<Base, Args...>>;
 
 }  // namespace segflow
 

@@ -21,7 +21,7 @@ Schema dem_schema(const std::string& scene, const std::string& bridge_law) {
   s.add_table_doc("case", "what this case is");
   s.add(string_key("case.title", std::string(""), {}, "title shown in the output"));
   s.add_table_doc("scene", "which DEM scene to build");
-  s.add(string_key("scene.kind", std::nullopt, SceneRegistry::names(), "DEM scene"));
+  s.add(string_key("scene.kind", std::nullopt, SceneRegistry::instance().names(), "DEM scene"));
   s.add_table_doc("dem", "engine: contact laws and time step");
   s.add(string_key("dem.normal_law", std::string("thornton"), NormalLawRegistry::instance().names(),
                    "normal contact law"));
@@ -38,8 +38,8 @@ Schema dem_schema(const std::string& scene, const std::string& bridge_law) {
   add_material_keys(s, "material");
   s.add_table_doc("particle", "particle size");
   s.add(real_key("particle.d", "m", 0.01, 0.0, 10.0, "particle diameter", true));
-  auto it = SceneRegistry::all().find(scene);
-  if (it != SceneRegistry::all().end()) it->second.declare(s);
+  auto it = SceneRegistry::instance().entries().find(scene);
+  if (it != SceneRegistry::instance().entries().end()) it->second.declare(s);
   return s;
 }
 

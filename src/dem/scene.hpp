@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/case.hpp"
+#include "core/registry.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace segflow::dem {
@@ -26,20 +27,6 @@ struct Scene {
   bool runs_in_time = false;  // honours SceneContext::restart_from / checkpoint_to
 };
 
-class SceneRegistry {
- public:
-  static std::map<std::string, Scene>& all() {
-    static std::map<std::string, Scene> s;
-    return s;
-  }
-  struct Registration {
-    explicit Registration(Scene s) { all()[s.name] = std::move(s); }
-  };
-  static std::vector<std::string> names() {
-    std::vector<std::string> n;
-    for (const auto& [k, _] : all()) n.push_back(k);
-    return n;
-  }
-};
+using SceneRegistry = NamedRegistry<Scene>;
 
 }  // namespace segflow::dem

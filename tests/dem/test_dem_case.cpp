@@ -18,7 +18,7 @@ nlohmann::json run_case(const std::string& text_or_file, bool file, const std::v
   const Case c = dem::load_dem_case(raw);
   const auto out = (std::filesystem::temp_directory_path() / "segflow_dem_case_test.h5").string();
   Hdf5File h5(out);
-  auto j = dem::SceneRegistry::all().at(c.str("scene.kind")).run(c, {false, "", ""}, h5);
+  auto j = dem::SceneRegistry::instance().get(c.str("scene.kind")).run(c, {false, "", ""}, h5);
   h5.commit();
   std::filesystem::remove(out);
   return j;

@@ -28,7 +28,7 @@ inline nlohmann::json run_scene(const std::string& case_file, const std::vector<
   Hdf5File h5(path.string());
   dem::SceneContext ctx;
   ctx.progress = false;
-  nlohmann::json j = dem::SceneRegistry::all().at(c.str("scene.kind")).run(c, ctx, h5);
+  nlohmann::json j = dem::SceneRegistry::instance().get(c.str("scene.kind")).run(c, ctx, h5);
   std::printf("%s\n", j.dump().c_str());
   return j;
 }
