@@ -1,4 +1,4 @@
-// Critical forcing frequency framework (Ch. 3, physics.md §4): a baffled tumbler mixes when the
+// Critical forcing frequency framework (Ch. 3, src/physics.md §4): a baffled tumbler mixes when the
 // forcing frequency f exceeds the inverse segregation time f_crit, so steady IS should fall
 // monotonically with f/f_crit, and models are ranked by Spearman's |r_s| between the two.
 #pragma once

@@ -1,5 +1,5 @@
 // rheology: the family of rheology closures, composed from what the case's mixture differs in
-// ("model only what the scene requires", physics.md §3):
+// ("model only what the scene requires", src/physics.md §3):
 //   densities differ -> density term (Eq. 4-9)         sizes differ -> size term (Eq. 6-9)
 //   both             -> w_s = w_density + w_size (the fluxes w_s c(1-c) add)
 //   liquid present   -> wet correction: z -> z_adj (Eq. 7-10) in every term, beta -> beta + beta_wet

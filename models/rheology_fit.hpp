@@ -1,5 +1,5 @@
 // Fits of the shared [rheology] functions (models/rheology_functions.hpp) to measured states,
-// typically the steady-window averages of DEM shear-cell runs (physics.md §3, §6): the link
+// typically the steady-window averages of DEM shear-cell runs (src/physics.md §3, §6): the link
 // DEM -> closures. Every fit is weighted least squares (Levenberg-Marquardt on the model in its
 // own space, started from the log-space linear solution), so Gaussian errors on the measured
 // quantity give the maximum-likelihood estimate; log space alone would bias noisy power laws.

@@ -55,7 +55,7 @@ double collision_force(double alpha, double d, double P);
 // F_c / F_z = 4 gamma_lv / (alpha d P); the wet model holds for F_c/F_z < 0.2 (Ch. 7).
 double capillary_to_collision_ratio(double gamma_lv, double d, double P, double alpha);
 constexpr double kMaxCapillaryToCollision = 0.2;
-// Adjusted coordination z_adj = z (1 - F_c/F_z) (Eq. 7-10, lost in extraction; physics.md
+// Adjusted coordination z_adj = z (1 - F_c/F_z) (Eq. 7-10, lost in extraction; src/physics.md
 // [resolved]). Floored at 0: when cohesion outweighs collisions no contact drives segregation.
 double adjusted_coordination(double z, double Fc_over_Fz);
 

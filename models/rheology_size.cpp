@@ -41,7 +41,7 @@ const ClosureRegistry::Registration registration({
     "size segregation from the rheology: free fall limited by collisions, temperature and percolation (Liu & McCarthy 2018)",
     "w_s = sqrt(g_n d_l) A (1/lambda)^2 r^2 z(I) sqrt(T_bar(I)) I exp(-(r/((C phi0/phi)^(1/3) - 1))^2), "
     "lambda = (phi0/phi)^(1/3) - 1, d_l = d_large; z(I), phi(I), T_bar(I) from [rheology]",
-    "Eq. 6-5...6-9 (resolved, physics.md §3)",
+    "Eq. 6-5...6-9 (resolved, src/physics.md §3)",
     "plane shear of small spheres in large ones of equal density, r = d_small/d_large in [0.35, 0.75], I in [0.1, 1.4]",
     {{"A", "-", 2.6, 0.0, 100.0, "drag correction to Stokes' law (Ch. 6: 2.6)", true},
      {"C", "-", 2.7, 1.0, 10.0, "ratio of hole size to mean radial separation (Ch. 6: 2.7)", true},

@@ -16,7 +16,7 @@ namespace segflow {
 // holds for I > 0.1).
 constexpr double kRheologyFitILow = 0.1;
 constexpr double kRheologyFitIHigh = 1.4;
-// Size ratios of the Ch. 6 shear-cell runs (physics.md §7: 0.35-0.75).
+// Size ratios of the Ch. 6 shear-cell runs (src/physics.md §7: 0.35-0.75).
 constexpr double kRheologyFitRatioLow = 0.35;
 constexpr double kRheologyFitRatioHigh = 0.75;
 
@@ -51,7 +51,7 @@ class RheologyDensityTerm {
   double density_factor_;  // sign (rho - 1)/(k beta sqrt(rho))
 };
 
-// Size term, Eq. 6-5...6-9 in the resolved form of physics.md §3:
+// Size term, Eq. 6-5...6-9 in the resolved form of src/physics.md §3:
 //   w_s = +-sqrt(g_n d_l) A (1/lambda)^2 Z_s(I, r) sqrt(T_bar) I exp(-(r / ((C phi0/phi)^(1/3) - 1))^2),
 //   Z_s = r^2 z(I) (z -> z_adj when wet), lambda = (phi0/phi)^(1/3) - 1, phi = phi(I).
 // Zero for species of equal size: the mechanism needs a smaller species to percolate.

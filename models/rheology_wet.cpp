@@ -1,7 +1,7 @@
 // rheology-wet (Ch. 7): rheology-density with a wet drag and an adjusted coordination number,
 //   w_s / sqrt(g_n d) = z_adj(I) (rho - 1) / (k (beta_dry + beta_wet) sqrt(rho)) I   (Eq. 7-9)
 //   z_adj = z (1 - F_c/F_z),  F_c = pi d gamma_lv,  F_z = alpha pi d^2 P / 4         (Eq. 7-10)
-// [resolved] Eq. 7-10 was lost in extraction; physics.md gives z_adj = z (1 - F_c/F_z).
+// [resolved] Eq. 7-10 was lost in extraction; src/physics.md gives z_adj = z (1 - F_c/F_z).
 // z(I) is the [rheology] coordination number of the flow being modelled: a fit on the wet DEM
 // then gives z_adj ~ z_dry, the collapse of Fig. 7.6. Granular Bond number Bo_g (Eq. 7-1)
 // with the sinking (tracer) species is reported in terms().
@@ -48,7 +48,7 @@ const ClosureRegistry::Registration registration({
     "density segregation of wet grains: rheology-density with wet drag and adjusted coordination (Ch. 7)",
     "w_s = sqrt(g_n d) z_adj(I) I (rho - 1) / (k (beta + beta_wet) sqrt(rho)), z_adj = z (1 - F_c/F_z), "
     "F_c/F_z = 4 gamma_lv / (alpha d P); z(I) from [rheology]",
-    "Eq. 7-1, 7-9, 7-10 (resolved, physics.md §3)",
+    "Eq. 7-1, 7-9, 7-10 (resolved, src/physics.md §3)",
     "plane shear of wet equal-size spheres differing in density, F_c/F_z < 0.2, I in [0.1, 1.4]",
     {{"beta", "-", 1.0, 0.0, 100.0, "dry drag parameter beta_dry", true},
      {"beta_wet", "-", 0.0, 0.0, 100.0, "wet drag parameter beta_wet (fitted; the thesis gives no value)", false},

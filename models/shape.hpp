@@ -1,5 +1,5 @@
 // Shape (Ch. 8): the effective sphere diameter of a cylinder or disk tracer, so that shape
-// segregation is treated as size segregation. Methods as in physics.md §3.
+// segregation is treated as size segregation. Methods as in src/physics.md §3.
 #pragma once
 #include <string>
 #include <vector>

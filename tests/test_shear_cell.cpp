@@ -1,5 +1,5 @@
 // Shear-cell solver against the analytic logistic steady state, conservation, bounds and
-// stability at extreme Peclet numbers (physics.md §1, §2.1).
+// stability at extreme Peclet numbers (src/physics.md §1, §2.1).
 #include <gtest/gtest.h>
 
 #include "continuum/intensity.hpp"

@@ -1,5 +1,5 @@
 // Pendular liquid bridge: Mikami capillary force plus normal and tangential lubrication
-// (thesis Eqs. 2-8, 2-9, 2-11 / 7-4, 7-5, 7-7; physics.md §6).
+// (thesis Eqs. 2-8, 2-9, 2-11 / 7-4, 7-5, 7-7; src/physics.md §6).
 //   capillary:  F_c = pi R gamma [exp(A S/R + B) + C]   (attractive), V = V_b/R^3, theta in rad
 //     sphere-sphere: A = -1.1 V^-0.53, B = (-0.34 ln V - 0.96) theta^2 - 0.019 ln V + 0.48,
 //                    C = 0.0042 ln V + 0.078, rupture S_c = (0.62 theta + 0.99) V^0.34 R

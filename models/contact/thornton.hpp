@@ -1,4 +1,4 @@
-// Thornton (1997) elastic-perfectly-plastic normal contact (thesis Eqs. 2-7, 7-3; physics.md §6).
+// Thornton (1997) elastic-perfectly-plastic normal contact (thesis Eqs. 2-7, 7-3; src/physics.md §6).
 //   Loading, alpha <= alpha_y:  F = (4/3) E* sqrt(R*) alpha^{3/2}   (Hertz; dF = 2 a E* d alpha, a = sqrt(R* alpha))
 //   yield:                       alpha_y = pi^2 p_y^2 R* / (4 E*^2),  F_y = pi^3 p_y^3 R*^2 / (6 E*^2)
 //   plastic loading:             F = F_y + pi p_y R* (alpha - alpha_y)

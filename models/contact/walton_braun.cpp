@@ -1,4 +1,4 @@
-// Walton-Braun incremental tangential force (thesis Eqs. 2-10, 7-6; physics.md §6).
+// Walton-Braun incremental tangential force (thesis Eqs. 2-10, 7-6; src/physics.md §6).
 //   F_t^N = F_t^{N-1} - k_t Ds,  k_t = 8 G* a (Mindlin no-slip stiffness, Thornton & Yin 1991),
 //   |F_t| <= mu F_n (Coulomb; on sliding the force is scaled back onto the cone).
 // Ds is the relative tangential displacement of the contact point in the step; the engine rotates

@@ -1,4 +1,4 @@
-// Face fluxes shared by every geometry (physics.md §1): a Godunov flux for the Burgers-like
+// Face fluxes shared by every geometry (src/physics.md §1): a Godunov flux for the Burgers-like
 // segregation flux w c (1-c) on limited MUSCL states, and central diffusion.
 #pragma once
 #include <algorithm>

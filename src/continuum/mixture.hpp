@@ -1,5 +1,5 @@
 // The binary mixture of a continuum case. Species 1 is the *rising* one (larger or lighter),
-// species 2 the sinking one (physics.md §0); `c` is the volume fraction of species 1.
+// species 2 the sinking one (src/physics.md §0); `c` is the volume fraction of species 1.
 #pragma once
 #include <string>
 #include <vector>
@@ -34,7 +34,7 @@ struct Mixture {
   bool differs_in_density() const;  // relative difference above 1e-9
   bool differs_in_size() const;     // in effective diameter
   bool wet() const { return surface_tension > 0.0; }
-  // Size ratio r = d_small/d_large <= 1 (physics.md §0), from effective diameters.
+  // Size ratio r = d_small/d_large <= 1 (src/physics.md §0), from effective diameters.
   double size_ratio() const { return d_small() / d_large(); }
   bool s1_lighter() const { return differs_in_density() && s1.rho < s2.rho; }
   bool s1_larger() const { return differs_in_size() && s1.d_eff > s2.d_eff; }

@@ -1,4 +1,4 @@
-// Plane shear cell (physics.md §2.1): 1-D finite volumes in y on 0 <= y <= H, walls at both
+// Plane shear cell (src/physics.md §2.1): 1-D finite volumes in y on 0 <= y <= H, walls at both
 // ends (zero flux), linear or exponential velocity profile, modified or full gravity.
 #include <cmath>
 #include <set>
@@ -218,7 +218,7 @@ class ShearCell final : public ContinuumProblem, public FvSystem {
 
 const GeometryRegistry::Registration registration({
     "shear_cell",
-    "plane shear cell: 1-D in y, walls at y = 0 and y = H (physics.md §2.1)",
+    "plane shear cell: 1-D in y, walls at y = 0 and y = H (src/physics.md §2.1)",
     declare_shear_cell_keys,
     [](const ProblemInputs& in) -> std::unique_ptr<ContinuumProblem> { return std::make_unique<ShearCell>(in); }});
 

@@ -1,4 +1,4 @@
-// Rotating tumbler, rolling regime (physics.md §2.2). Scheme and bed model: see tumbler.hpp.
+// Rotating tumbler, rolling regime (src/physics.md §2.2). Scheme and bed model: see tumbler.hpp.
 #include "continuum/tumbler.hpp"
 
 #include <algorithm>
@@ -1004,7 +1004,7 @@ void TumblerProblem::write_pictures(const std::string& stem, double t, const dou
 namespace {
 const GeometryRegistry::Registration registration({
     "tumbler",
-    "rotating drum, rolling regime: thin flowing layer on a mapped grid + bed in solid-body rotation (physics.md §2.2)",
+    "rotating drum, rolling regime: thin flowing layer on a mapped grid + bed in solid-body rotation (src/physics.md §2.2)",
     declare_tumbler_keys,
     [](const ProblemInputs& in) -> std::unique_ptr<ContinuumProblem> { return std::make_unique<TumblerProblem>(in); }});
 }  // namespace

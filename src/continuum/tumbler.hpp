@@ -1,4 +1,4 @@
-// Rotating tumbler in the rolling regime (physics.md §2.2): a thin flowing layer on a
+// Rotating tumbler in the rolling regime (src/physics.md §2.2): a thin flowing layer on a
 // streamtube grid, coupled to a bed in solid-body rotation that is represented exactly as a delay
 // line per layer-bottom face.
 //

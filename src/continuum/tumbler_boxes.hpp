@@ -1,4 +1,4 @@
-// The filled cross-section of a rotating drum and the IS boxes on it (physics.md §2.2, §5).
+// The filled cross-section of a rotating drum and the IS boxes on it (src/physics.md §2.2, §5).
 // The continuum tumbler and the DEM tumbler measure the intensity of segregation (Eq. 3-20) on
 // exactly these boxes, so both build them with this code.
 //

@@ -29,7 +29,7 @@ inline Mixture mixture_of(Species s1, Species s2, double surface_tension = 0.0) 
   return m;
 }
 
-// Thesis shear-cell materials (physics.md §7): 9 mm acetate 1300 kg/m^3 over glass 2700 kg/m^3.
+// Thesis shear-cell materials (src/physics.md §7): 9 mm acetate 1300 kg/m^3 over glass 2700 kg/m^3.
 inline Mixture density_mixture() { return mixture_of(sphere("acetate", 9e-3, 1300), sphere("glass", 9e-3, 2700)); }
 // 9 mm over 4.5 mm acetate: r = 1/2.
 inline Mixture size_mixture() { return mixture_of(sphere("large", 9e-3, 1300), sphere("small", 4.5e-3, 1300)); }

@@ -1,4 +1,4 @@
-// Critical forcing frequency framework (Ch. 3, physics.md §4) and Spearman rank correlation.
+// Critical forcing frequency framework (Ch. 3, src/physics.md §4) and Spearman rank correlation.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -47,7 +47,7 @@ ParamValues perturbed_params(const std::string& model) {
 }
 
 TEST(RegistryConsistency, ClosuresAreRegistered) {
-  // The thesis models of physics.md §3 must all be reachable by name.
+  // The thesis models of src/physics.md §3 must all be reachable by name.
   for (const char* name : {"constant", "buoyancy", "drag", "size-linear", "size-log", "rheology-density",
                            "rheology-size", "rheology-wet", "rheology"})
     EXPECT_TRUE(ClosureRegistry::instance().contains(name)) << name;

@@ -1,4 +1,4 @@
-// Rotating tumbler (physics.md §2.2, §5): IS boxes, transport without numerical diffusion in
+// Rotating tumbler (src/physics.md §2.2, §5): IS boxes, transport without numerical diffusion in
 // the bed, mass, bounds, mixing, fills, the never-visited core, grid convergence, extremes, CLI.
 #include <gtest/gtest.h>
 

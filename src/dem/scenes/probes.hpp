@@ -1,4 +1,4 @@
-// Measurements on a running DEM engine, shared by the shear-cell and tumbler scenes (physics.md §6
+// Measurements on a running DEM engine, shared by the shear-cell and tumbler scenes (src/physics.md §6
 // "Measurements"): packing fraction in a slab, contacts and coordination (with rattlers),
 // velocity profiles and granular temperature against the local mean profile, straight-line fits,
 // and steady-window averages with standard errors from batch means.
@@ -84,7 +84,7 @@ struct Profile {
 Profile velocity_profile(const Engine& e, const std::vector<std::uint8_t>& selected, int axis, double lo,
                          double hi, double width);
 
-// Granular temperature T = (1/3) <|v - v_mean(y)|^2> (physics.md §6) of the selected particles,
+// Granular temperature T = (1/3) <|v - v_mean(y)|^2> (src/physics.md §6) of the selected particles,
 // against the profile's local mean; the bias of estimating each bin mean from its own n particles
 // is removed with n/(n-1).
 double granular_temperature(const Engine& e, const std::vector<std::uint8_t>& selected, const Profile& p);

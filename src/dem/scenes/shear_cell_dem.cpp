@@ -1,5 +1,5 @@
 // Scene `shear_cell`: the thesis' wall-driven plane shear cell (Ch. 4 §4.2, Ch. 6 §6.2, Ch. 7 §7.2;
-// physics.md §6). y is the gradient (segregation) axis and points up; x (flow) and z are periodic.
+// src/physics.md §6). y is the gradient (segregation) axis and points up; x (flow) and z are periodic.
 //   - Bottom and top walls: layers of frozen / rigidly moving particles at 0.8 d spacing (no bulk
 //     particle or r >= 0.13 d intruder fits through), jittered in y for roughness, with fins
 //     (rows of wall particles along z) so that the shear is homogeneous (thesis §4.2).
@@ -318,7 +318,7 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
       {"pressure_bottom", "Pa", "normal stress on the bottom wall, -F_y/A", {}},
       {"shear_stress_top", "Pa", "shear stress on the top wall, -F_x/A", {}},
       {"shear_stress_bottom", "Pa", "shear stress on the bottom wall, F_x/A", {}},
-      {"mu_eff", "-", "tau/P on the top wall (physics.md §6)", {}},
+      {"mu_eff", "-", "tau/P on the top wall (src/physics.md §6)", {}},
       {"phi", "-", "solid fraction of the core slab (exact sphere-slab volumes)", {}},
       {"z", "-", "mean contacts per bulk particle in the core (rattlers included)", {}},
       {"z_nonrattler", "-", "mean contacts per non-rattler bulk particle in the core, rattler contacts removed", {}},

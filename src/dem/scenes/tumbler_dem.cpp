@@ -1,4 +1,4 @@
-// Scene `tumbler`: a rotating drum in the rolling regime (thesis Ch. 3 §3.3.2; physics.md §2.2, §5,
+// Scene `tumbler`: a rotating drum in the rolling regime (thesis Ch. 3 §3.3.2; src/physics.md §2.2, §5,
 // §6). The cross-section is the x-y plane (gravity -y), the drum axis is z and periodic (a thin
 // slice of a long drum). The wall is a ring of particles (plus an analytic cylinder behind it so
 // nothing leaks), rotating rigidly at the set RPM; an optional axial baffle is a radial row of
@@ -84,7 +84,7 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   const double Fr = omega * omega * R / g;
   if (Fr < 1e-4 || Fr > 1e-2)
     warnings.push_back("Froude number w^2 R/g = " + std::to_string(Fr) +
-                       " is outside the rolling regime 1e-4..1e-2 (physics.md §2.2)");
+                       " is outside the rolling regime 1e-4..1e-2 (src/physics.md §2.2)");
 
   Domain dom;
   dom.lo = {-R - 2.0 * d, -R - 2.0 * d, 0.0};
