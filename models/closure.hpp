@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "continuum/mixture.hpp"
+#include "models/mixture.hpp"
 #include "core/params.hpp"
 #include "core/registry.hpp"
 

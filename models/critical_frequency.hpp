@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "continuum/mixture.hpp"
+#include "models/mixture.hpp"
 #include "models/closure.hpp"
 
 namespace segflow {

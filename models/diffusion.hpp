@@ -1,6 +1,6 @@
 // Diffusion models for D in Eq. 2-1 (m^2/s), registered by name like the closures.
 #pragma once
-#include "continuum/mixture.hpp"
+#include "models/mixture.hpp"
 #include "core/registry.hpp"
 #include "models/closure.hpp"
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "continuum/mixture.hpp"
+#include "models/mixture.hpp"
 #include "models/closure.hpp"
 #include "models/rheology_functions.hpp"
 

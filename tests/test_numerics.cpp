@@ -4,7 +4,7 @@
 #include <random>
 
 #include "continuum/face_flux.hpp"
-#include "continuum/intensity.hpp"
+#include "measure/intensity.hpp"
 #include "shear_cell_fixture.hpp"
 
 using namespace segflow;

@@ -2,7 +2,7 @@
 // stability at extreme Peclet numbers (src/physics.md §1, §2.1).
 #include <gtest/gtest.h>
 
-#include "continuum/intensity.hpp"
+#include "measure/intensity.hpp"
 #include "shear_cell_fixture.hpp"
 
 using namespace segflow;

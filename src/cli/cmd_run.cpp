@@ -6,7 +6,7 @@
 #include "continuum/continuum_case.hpp"
 #include "continuum/runner.hpp"
 #include "core/case_paths.hpp"
-#include "io/continuum_writer.hpp"
+#include "continuum/continuum_writer.hpp"
 #include "io/png_image.hpp"
 
 namespace segflow::cli {
@@ -38,7 +38,7 @@ int run_continuum_case(const RunOptions& o) {
   write_continuum_h5(out, *L, r);
   if (!o.no_plots) {
     const auto stem = (std::filesystem::path(out).parent_path() / std::filesystem::path(out).stem()).string();
-    L->problem->write_pictures(stem, r.t_final, r.c_final.data());
+    write_continuum_pictures(stem, *L, r);
     save_line_plot(stem + "_IS.png", {{r.t, r.IS, {0.1, 0.3, 0.7}, "IS", false}}, "t (s)", "IS",
                    "intensity of segregation, " + L->geometry + " / " + L->closure_name);
   }

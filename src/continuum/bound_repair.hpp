@@ -7,7 +7,7 @@
 #pragma once
 #include <vector>
 
-#include "continuum/fv_system.hpp"
+#include "time/fv_system.hpp"
 
 namespace segflow {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "continuum/mixture.hpp"
+#include "models/mixture.hpp"
 #include "continuum/problem.hpp"
 #include "core/case.hpp"
 #include "models/closure.hpp"

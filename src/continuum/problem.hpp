@@ -1,22 +1,23 @@
 // A continuum problem = a geometry (mesh, kinematics, pressure, inertia number) + closure +
-// diffusion, assembled into an FvSystem, plus what the runner and writers need to observe it.
+// diffusion, assembled into an FvSystem, plus what the runner needs to observe it. Output is
+// not here: each geometry's writer registers itself (field_writer.hpp).
 #pragma once
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "continuum/fv_system.hpp"
+#include "time/fv_system.hpp"
 
 namespace segflow {
-
-class Hdf5File;
 
 class ContinuumProblem {
  public:
   virtual ~ContinuumProblem() = default;
   virtual FvSystem& system() = 0;
   virtual std::vector<double> initial_state() const = 0;
+  // A run starts at t = 0 from c0: forget any history the system keeps (the tumbler's bed).
+  virtual void restart(const double* /*c0*/) {}
   // Mean concentration in each of the N equal IS boxes (§5), at time t for state c.
   virtual std::vector<double> box_concentrations(double t, const double* c) const = 0;
   // Slowest relaxation rate estimate (1/s) that scales the steady-state criterion.
@@ -48,9 +49,6 @@ class ContinuumProblem {
   // not applied before it either.
   virtual double newton_warmup() const { return 2.0 / relaxation_rate(); }
   double initial_mass() const { return static_cast<double>(initial_mass_); }
-  virtual void write_fields(Hdf5File& out, double t, const double* c) const = 0;
-  // PNG pictures for a person to look at, next to the HDF5 output (may be none).
-  virtual void write_pictures(const std::string& /*stem*/, double /*t*/, const double* /*c*/) const {}
   virtual nlohmann::json regime() const = 0;  // I range, Pe, Fr, ... with units in the names
   virtual std::vector<std::string> warnings() const = 0;
   virtual std::vector<std::string> closure_terms() const = 0;

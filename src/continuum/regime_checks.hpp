@@ -8,6 +8,14 @@
 
 namespace segflow {
 
+// A number for a message: `prec` significant digits.
+inline std::string fmt_sig(double v, int prec = 3) {
+  std::ostringstream os;
+  os.precision(prec);
+  os << v;
+  return os.str();
+}
+
 inline double max_abs(const std::vector<double>& v) {
   double m = 0.0;
   for (double x : v) m = std::max(m, std::abs(x));

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "continuum/continuum_case.hpp"
-#include "continuum/intensity.hpp"
+#include "measure/intensity.hpp"
 #include "time/kinsol_steady.hpp"
 #include "time/solver_stats.hpp"
 

@@ -9,7 +9,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
-#include "continuum/fv_system.hpp"
+#include "time/fv_system.hpp"
 #include "core/error.hpp"
 #include "time/sundials_handles.hpp"
 

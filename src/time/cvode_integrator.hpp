@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "continuum/fv_system.hpp"
+#include "time/fv_system.hpp"
 #include "time/solver_stats.hpp"
 
 namespace segflow {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "continuum/fv_system.hpp"
+#include "time/fv_system.hpp"
 
 namespace segflow {
 

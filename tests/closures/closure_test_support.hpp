@@ -5,7 +5,7 @@
 #include <set>
 #include <string>
 
-#include "continuum/mixture.hpp"
+#include "models/mixture.hpp"
 #include "models/closure.hpp"
 #include "models/rheology_functions.hpp"
 

@@ -11,10 +11,10 @@
 #include <random>
 
 #include "continuum/continuum_case.hpp"
-#include "continuum/intensity.hpp"
+#include "measure/intensity.hpp"
 #include "continuum/runner.hpp"
 #include "continuum/tumbler.hpp"
-#include "continuum/tumbler_boxes.hpp"
+#include "measure/tumbler_boxes.hpp"
 #include "time/cvode_integrator.hpp"
 
 using namespace segflow;

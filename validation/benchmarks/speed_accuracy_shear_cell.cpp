@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "continuum/continuum_case.hpp"
-#include "continuum/intensity.hpp"
+#include "measure/intensity.hpp"
 #include "continuum/runner.hpp"
 
 using namespace segflow;

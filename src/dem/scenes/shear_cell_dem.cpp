@@ -18,7 +18,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "continuum/intensity.hpp"
+#include "measure/intensity.hpp"
 #include "dem/checkpoint.hpp"
 #include "dem/dem_case.hpp"
 #include "dem/scene.hpp"

@@ -6,17 +6,17 @@
 // Filling is reproducible: particles on a loose lattice in the lower drum, species by height
 // ("segregated": the sinking species 2 below) or at random ("mixed"), settled at rest under
 // gravity, then the drum starts turning.
-// Measured every sample: IS on the continuum's boxes (continuum/tumbler_boxes.hpp, same code), in
+// Measured every sample: IS on the continuum's boxes (measure/tumbler_boxes.hpp, same code), in
 // the surface frame of the measured free surface; the normalised IS; the dynamic angle of repose;
 // and, averaged over the steady part, the flowing-layer thickness and shear rate at the centre of
-// the free surface. The steady IS is the MSER plateau of IS(t) (continuum/intensity.hpp).
+// the free surface. The steady IS is the MSER plateau of IS(t) (measure/intensity.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
-#include "continuum/intensity.hpp"
-#include "continuum/tumbler_boxes.hpp"
+#include "measure/intensity.hpp"
+#include "measure/tumbler_boxes.hpp"
 #include "dem/checkpoint.hpp"
 #include "dem/dem_case.hpp"
 #include "dem/scene.hpp"

@@ -1,6 +1,6 @@
 // The physics operator of a finite-volume discretisation: dc/dt = rhs(t, c), the sparsity
 // pattern of its Jacobian, and the cell volumes that define conserved mass. It knows nothing
-// of SUNDIALS; src/time/ integrates it.
+// of SUNDIALS and of any geometry; the integrators next to it (cvode_integrator, kinsol_steady) use it.
 #pragma once
 #include <cstddef>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "continuum/tumbler_boxes.hpp"
+#include "measure/tumbler_boxes.hpp"
 
 #include <algorithm>
 #include <cmath>

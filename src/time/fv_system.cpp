@@ -1,4 +1,4 @@
-#include "continuum/fv_system.hpp"
+#include "time/fv_system.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "continuum/mixture.hpp"
+#include "models/mixture.hpp"
 
 #include <cmath>
 #include <limits>

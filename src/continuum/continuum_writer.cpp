@@ -1,7 +1,8 @@
-#include "io/continuum_writer.hpp"
+#include "continuum/continuum_writer.hpp"
 
 #include <sstream>
 
+#include "continuum/field_writer.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace segflow {
@@ -128,8 +129,13 @@ void write_continuum_h5(const std::string& path, const LoadedCase& L, const Cont
   f.write("/series/residual", r.residual, "-", "max|dc/dt| / lambda (steady-state criterion)");
   f.write("/boxes/final_concentration", L.problem->box_concentrations(r.t_final, r.c_final.data()), "-",
           "mean concentration of species 1 in each IS box at the final time");
-  L.problem->write_fields(f, r.t_final, r.c_final.data());
+  if (const FieldWriterEntry* w = field_writer_for(*L.problem)) w->fields(*L.problem, f, r.t_final, r.c_final.data());
   f.commit();
+}
+
+void write_continuum_pictures(const std::string& stem, const LoadedCase& L, const ContinuumResult& r) {
+  if (const FieldWriterEntry* w = field_writer_for(*L.problem); w && w->pictures)
+    w->pictures(*L.problem, stem, r.t_final, r.c_final.data());
 }
 
 std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r, const std::string& out_path) {

@@ -1,4 +1,4 @@
-#include "continuum/intensity.hpp"
+#include "measure/intensity.hpp"
 
 #include <algorithm>
 #include <cmath>

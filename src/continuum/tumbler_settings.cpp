@@ -1,0 +1,85 @@
+// Tumbler case keys: see tumbler_settings.hpp.
+#include "continuum/tumbler_settings.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "continuum/regime_checks.hpp"
+#include "core/case.hpp"
+#include "models/mixture.hpp"
+
+namespace segflow {
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+}  // namespace
+
+void declare_tumbler_keys(Schema& s) {
+  s.add(real_key("geometry.diameter", "m", 0.15, 0.0, 100.0, "drum diameter 2R (thesis: 15 cm, §3.3.1)", true));
+  s.add(real_key("geometry.fill", "-", 0.5, 0.05, 0.95, "filled area fraction f = (Theta - sin Theta)/(2 pi) of the cross-section"));
+  s.add_table_doc("flow", "Rotation and the flowing layer (Khakhar-McCarthy-Ottino thin layer).");
+  s.add(real_key("flow.rpm", "1/min", 12.0, 0.0, 1000.0, "rotation rate (thesis: 3-18 RPM)", true));
+  s.add(real_key("flow.dynamic_angle", "deg", 28.0, 0.0, 89.0, "dynamic angle of repose theta (g_n = g cos theta)", true));
+  s.add(real_key("flow.static_angle", "deg", 24.0, 0.0, 89.0, "static angle of repose theta_s (Eq. 3-3)"));
+  s.add(real_key("flow.shear_rate", "1/s", std::nullopt, 0.0, 1e5, "layer shear rate; unset: Eq. 3-3 from the angles", true));
+  s.add(real_key("flow.M", "-", 1.36, 0.0, 100.0, "constant M of Eq. 3-3 (Chou & Lee)", true));
+  s.add(real_key("flow.packing_fraction", "-", 0.55, 0.3, 0.74, "solid fraction for the lithostatic layer pressure"));
+  s.add(int_key("numerics.cells_along", std::nullopt, 4, 100000,
+                "layer columns along the surface (equal widths in xi = x/L); a multiple of 2 x cells_across, so that every "
+                "streamtube meets the layer bottom at a column face; unset: 2 x cells_across (finer columns barely "
+                "change the steady IS, validation/tumbler/NOTES.md)"));
+  s.add(int_key("numerics.cells_across", 28, 2, 100000,
+                "streamtubes across the layer (cells across it at xi = 0, of equal thickness there)"));
+  s.add(int_key("numerics.history_per_revolution", 50, 4, 1000000,
+                "largest step = one revolution / this; sets how finely the bed's delay history is sampled in time"));
+  s.add_table_doc("output", "What is measured and written.");
+  s.add(real_key("output.box_size", "m", 0.01, 0.0, 100.0, "side of the square IS boxes (measure/tumbler_boxes.hpp)", true));
+  s.add(string_key("initial.layout", std::string("horizontal"), {"horizontal", "radial", "halves"},
+                   "shape of a segregated/inverted start: horizontal (species 1 above a line parallel to the surface), "
+                   "radial (species 1 on the outer orbits, species 2 on the inner ones: a steady state of pure transport), "
+                   "halves (species 1 upstream of a normal to the surface)"));
+}
+
+TumblerSettings read_tumbler_settings(const Case& c, const Mixture& mix) {
+  TumblerSettings s;
+  s.sec = DrumSection::from_fill(0.5 * c.real("geometry.diameter"), c.real("geometry.fill"));
+  s.omega = 2.0 * M_PI * c.real("flow.rpm") / 60.0;
+  s.theta = c.real("flow.dynamic_angle") * kDeg;
+  s.theta_s = c.real("flow.static_angle") * kDeg;
+  s.packing = c.real("flow.packing_fraction");
+  const double d = mix.d_mean(mix.c0), g = mix.g;
+  s.shear_rate_given = c.given("flow.shear_rate");
+  if (s.shear_rate_given) {
+    s.shear_rate = c.real("flow.shear_rate");
+  } else {
+    if (!(s.theta > s.theta_s))
+      c.fail("flow.dynamic_angle", "Eq. 3-3 needs the dynamic angle above flow.static_angle (" + fmt_sig(s.theta_s / kDeg) +
+                                       " deg); or give flow.shear_rate (1/s)");
+    s.shear_rate = c.real("flow.M") * std::sqrt(g * std::sin(s.theta - s.theta_s) / (d * std::cos(s.theta_s)));  // Eq. 3-3
+  }
+  s.delta0 = s.sec.L * std::sqrt(s.omega / s.shear_rate);
+  const double depth = s.sec.R - s.sec.h;  // deepest point of the fill below the surface
+  if (!(s.delta0 < depth))
+    c.fail(s.shear_rate_given ? "flow.shear_rate" : "flow.rpm",
+           "the flowing layer (delta0 = L sqrt(omega/gamma_dot) = " + fmt_sig(s.delta0) + " m) would be deeper than the fill (" +
+               fmt_sig(depth) + " m): lower the rotation rate, raise the shear rate or the fill");
+
+  const long ny = c.integer("numerics.cells_across");
+  const long nx = c.given("numerics.cells_along") ? c.integer("numerics.cells_along") : 2 * ny;
+  if (nx % (2 * ny) != 0)
+    c.fail("numerics.cells_along",
+           "must be a multiple of 2 x numerics.cells_across = " + std::to_string(2 * ny) +
+               " (every streamtube must meet the layer bottom at a column face), got " + std::to_string(nx));
+  s.cells_along = static_cast<std::size_t>(nx);
+  s.cells_across = static_cast<std::size_t>(ny);
+  s.max_step = (2.0 * M_PI / s.omega) / static_cast<double>(c.integer("numerics.history_per_revolution"));
+  s.initial_state = c.str("initial.state");
+  s.layout = c.str("initial.layout");
+  try {
+    s.boxes = std::make_shared<const TumblerBoxGrid>(s.sec, c.real("output.box_size"));
+  } catch (const std::invalid_argument& e) {
+    c.fail("output.box_size", e.what());
+  }
+  return s;
+}
+
+}  // namespace segflow
