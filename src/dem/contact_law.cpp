@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "dem/pair_kernel.hpp"
+
 namespace segflow::dem {
 
 PairMaterial combine(const Material& a, const Material& b) {
@@ -13,6 +15,11 @@ PairMaterial combine(const Material& a, const Material& b) {
   p.mu = std::min(a.mu, b.mu);
   p.wet = a.wet || b.wet;
   return p;
+}
+
+// Any law not derived from InlinedNormalLaw: both laws through their virtual interface.
+std::unique_ptr<ForceKernel> NormalContactLaw::make_kernel(const TangentialContactLaw& t) const {
+  return std::make_unique<PairKernel<NormalContactLaw, TangentialContactLaw>>(*this, t);
 }
 
 }  // namespace segflow::dem

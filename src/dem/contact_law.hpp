@@ -1,7 +1,13 @@
-// Contact laws of the DEM engine: the interfaces that models/contact/*.cpp implement, the
+// Contact laws of the DEM engine: the interfaces that src/dem/contact/*.cpp implement, the
 // material data they read, and one name -> factory registry per kind of law (normal,
 // tangential, liquid bridge), the same Registry template as the continuum closures.
+//
+// Fast path: a normal law derived from InlinedNormalLaw<Self> (dem/pair_kernel.hpp) compiles the
+// engine's pair loop with itself inlined, in its own file; a tangential law of the incremental
+// spring form declares it through as_incremental_spring() and is then inlined too. The engine
+// only asks the law for its kernel, so it never names (or includes) a concrete law.
 #pragma once
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <string>
@@ -41,25 +47,72 @@ struct NormalHistory {
   double r_p = 0.0;        // curvature radius of the unloading curve, m (0: not loaded yet)
 };
 
+// What a normal law sees of a contact. m_eff is the reduced mass (kg); a body that does not move
+// under contact forces (frozen, prescribed, wall) counts as infinitely heavy.
+struct NormalInput {
+  double R = 0.0;      // effective radius R* (m); the sphere's radius against a wall
+  double alpha = 0.0;  // overlap (m), > 0
+  double vn = 0.0;     // approach speed (m/s), > 0 when closing
+  double m_eff = 0.0;  // reduced mass (kg)
+};
+struct NormalForce {
+  double fn = 0.0;     // normal force on the bodies (N), > 0 repulsive; may include damping
+  double a = 0.0;      // contact radius (m), for the tangential stiffness
+  double eta_t = 0.0;  // tangential damping coefficient the law asks for (N s/m); 0 = none
+};
+
+class TangentialContactLaw;
+class ForceKernel;  // the engine's pair loop with the laws inlined (dem/pair_kernel.hpp)
+
 class NormalContactLaw {
  public:
   virtual ~NormalContactLaw() = default;
-  // Repulsive normal force (N) at overlap alpha > 0 (m) for effective radius R (m); updates the
-  // history and returns the contact radius a (m) that the tangential stiffness uses.
-  virtual double force(const PairMaterial& m, double R, double alpha, NormalHistory& h,
-                       double& a) const = 0;
+  // Normal force at overlap in.alpha > 0; updates the history.
+  virtual NormalForce force(const PairMaterial& m, const NormalInput& in, NormalHistory& h) const = 0;
   // Recoverable elastic energy (J) stored at overlap alpha.
   virtual double stored_energy(const PairMaterial& m, double R, double alpha,
                                const NormalHistory& h) const = 0;
+  // The pair loop for this law with tangential law `t`. The default calls both laws through
+  // their virtual interface; InlinedNormalLaw<Self> overrides it with an inlined loop.
+  virtual std::unique_ptr<ForceKernel> make_kernel(const TangentialContactLaw& t) const;
+};
+
+// The incremental-spring form of tangential law: F_t^N = F_t^{N-1} - k G* a Ds with a Coulomb
+// cap mu F_n, plus an optional viscous term -eta_t v_t inside the cap (the normal law sets
+// eta_t). The spring part is the history; the cap rescales the spring so that spring - eta_t v_t
+// sits on the cone (as LAMMPS `tangential mindlin` does). A capability, not a law: a tangential
+// law of this form returns one from as_incremental_spring() and the engine inlines it.
+struct IncrementalSpring {
+  double k_factor = 8.0;  // k_t = k_factor G* a (Mindlin no-slip: 8)
+  // Returns the tangential force on particle i (N) and advances the stored spring force
+  // (already rotated into the current contact plane) over the step dt at tangential velocity vt.
+  Vec3 update(const PairMaterial& m, const NormalForce& nf, const Vec3& vt, double dt, Vec3& spring) const {
+    spring -= (k_factor * m.G_star * nf.a) * (vt * dt);
+    const double cap = m.mu * std::abs(nf.fn);  // damping can make F_n slightly attractive
+    if (nf.eta_t == 0.0) {
+      const double f2 = dot(spring, spring);
+      if (f2 > cap * cap) spring *= f2 > 0.0 ? cap / std::sqrt(f2) : 0.0;
+      return spring;
+    }
+    Vec3 f = spring - nf.eta_t * vt;
+    const double f2 = dot(f, f);
+    if (f2 > cap * cap) {
+      f *= f2 > 0.0 && cap > 0.0 ? cap / std::sqrt(f2) : 0.0;
+      spring = f + nf.eta_t * vt;
+    }
+    return f;
+  }
 };
 
 class TangentialContactLaw {
  public:
   virtual ~TangentialContactLaw() = default;
-  // Advances the tangential force on particle i (N; already rotated into the current contact
-  // plane) by the relative tangential displacement ds (m) of its contact point this step.
-  virtual void update(const PairMaterial& m, double a, double fn, const Vec3& ds,
-                      Vec3& ft) const = 0;
+  // Returns the tangential force on particle i (N) and advances the stored spring force (already
+  // rotated into the current contact plane) over the step dt at tangential velocity vt (m/s).
+  virtual Vec3 update(const PairMaterial& m, const NormalForce& nf, const Vec3& vt, double dt,
+                      Vec3& spring) const = 0;
+  // Non-null when the law is of the incremental-spring form (then the engine inlines it).
+  virtual const IncrementalSpring* as_incremental_spring() const { return nullptr; }
 };
 
 struct BridgeInput {

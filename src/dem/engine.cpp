@@ -6,9 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "models/contact/hertz.hpp"
-#include "models/contact/thornton.hpp"
-#include "models/contact/walton_braun.hpp"
+#include "dem/pair_kernel.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -17,50 +15,8 @@
 namespace segflow::dem {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-// Rotates the stored tangential force into the plane normal to n, keeping its magnitude. The
-// plane turns by a tiny angle per step, so the rescale sqrt(|f|^2/|f_t|^2) = (1 - q)^{-1/2},
-// q = (f.n)^2/|f|^2, is taken from its series (error < q^3 ~ 1e-18) unless q is large.
-inline void rotate_into_plane(Vec3& ft, const Vec3& n) {
-  const double m2 = dot(ft, ft);
-  if (!(m2 > 0.0)) return;
-  const double fn = dot(ft, n);
-  ft -= fn * n;
-  const double q = fn * fn / m2;
-  if (q < 1e-6) ft *= 1.0 + q * (0.5 + 0.375 * q);
-  else if (q < 1.0) ft *= 1.0 / std::sqrt(1.0 - q);
-  else ft = {};
-}
-
-// The dry part of a contact, shared by particle pairs and particle-wall contacts: normal force
-// from the law (updating its history), incremental tangential force in the rotated contact
-// plane, and the reset of the history when the bodies separate. Returns F (on the first body)
-// and its tangential part Ft; both are left untouched when alpha <= 0.
-template <class NL, class TL>
-inline void dry_contact(const NL& normal, const TL& tangential, const PairMaterial& pm, bool bridge_law, double R,
-                        double alpha, const Vec3& n, const Vec3& vt, double hist_dt, ContactHistory& h, Vec3& F,
-                        Vec3& Ft) {
-  if (alpha > 0.0) {
-    h.flags |= ContactHistory::kTouching;
-    if (bridge_law && pm.wet) h.flags |= ContactHistory::kBridge;
-    double a = 0.0;
-    const double fn = normal.force(pm, R, alpha, h.nh, a);
-    Vec3 ft = h.ft;
-    rotate_into_plane(ft, n);
-    tangential.update(pm, a, fn, vt * hist_dt, ft);
-    h.ft = ft;
-    F = ft - fn * n;
-    Ft = ft;
-  } else if (h.flags & ContactHistory::kTouching) {
-    h.ft = {};
-    h.nh = {};
-    h.flags &= ~ContactHistory::kTouching;
-  }
-}
+using kernel_detail::Clock;
+using kernel_detail::seconds_since;
 
 // Runs body(i) for i < n, threaded only when n >= min_n: a skipped `omp parallel ... if(0)`
 // still enters the OpenMP runtime, which costs more than a short loop.
@@ -102,6 +58,7 @@ Engine::Engine(const Domain& domain, std::vector<Material> materials, EngineConf
   tangential_ = TangentialLawRegistry::instance().create(cfg_.tangential_law, cfg_.tangential_params);
   if (!cfg_.bridge_law.empty())
     bridge_ = BridgeLawRegistry::instance().create(cfg_.bridge_law, cfg_.bridge_params);
+  kernel_ = normal_->make_kernel(*tangential_);
 }
 
 Engine::~Engine() = default;
@@ -222,6 +179,9 @@ std::vector<std::string> Engine::initialize() {
                               bridge_->rupture_distance(r_max, true));
   }
   for (std::size_t i = 0; i < n; ++i) wrap(x_[i]);
+  inv_mc_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    inv_mc_[i] = motion_[i] == static_cast<std::uint8_t>(Motion::Free) ? inv_m_[i] : 0.0;
   wall_hist_.assign(walls_.size() * n, ContactHistory{});
   wall_force_.assign(walls_.size() * n, Vec3{});
   nl_ = {};
@@ -284,189 +244,7 @@ bool Engine::needs_rebuild() const {
   return flag != 0;
 }
 
-template <class NL, class TL>
-bool Engine::compute_pair(std::size_t k, double hist_dt, Vec3& F, Vec3& c) {
-  const NL& normal = static_cast<const NL&>(*normal_);
-  const TL& tangential = static_cast<const TL&>(*tangential_);
-  const std::uint32_t i = nl_.pi[k], j = nl_.pj[k];
-  ContactHistory& h = hist_[k];
-  const Vec3 d = min_image(domain_, x_[j] - x_[i]);
-  const double dist2 = dot(d, d);
-  const double rs = r_[i] + r_[j];
-  const PairMaterial& pm = pair_mat_[mat_[i] * nmat_ + mat_[j]];
-  const bool bridged = bridge_ && (h.flags & ContactHistory::kBridge);
-  if (dist2 >= rs * rs && !bridged) {
-    if (h.flags) h = ContactHistory{};
-    return false;
-  }
-  const double dist = std::sqrt(dist2);
-  const Vec3 n = d * (1.0 / dist);
-  const double alpha = rs - dist;
-  const double R_eff = r_[i] * r_[j] / rs;
-  const Vec3 vrel = v_[i] - v_[j] + cross(r_[i] * w_[i] + r_[j] * w_[j], n);
-  const double vn = dot(vrel, n);
-  const Vec3 vt = vrel - vn * n;
-  Vec3 Ft;
-  F = {};
-  dry_contact(normal, tangential, pm, bridge_ != nullptr, R_eff, alpha, n, vt, hist_dt, h, F, Ft);
-  if (bridge_ && (h.flags & ContactHistory::kBridge)) {
-    const double S = -alpha;
-    const double R_cap = 2.0 * R_eff;
-    if (S > bridge_->rupture_distance(R_cap, false)) {
-      h.flags &= ~ContactHistory::kBridge;
-    } else {
-      const BridgeForce bf = bridge_->force({R_cap, R_eff, S, vn, vt, false});
-      F += bf.fn * n + bf.ft;
-      Ft += bf.ft;
-    }
-  }
-  c = cross(n, Ft);
-  return true;
-}
-
-template <class NL, class TL>
-void Engine::wall_contact(int i, int wi, double hist_dt, Vec3& F, Vec3& T) {
-  const NL& normal = static_cast<const NL&>(*normal_);
-  const TL& tangential = static_cast<const TL&>(*tangential_);
-  const Wall& w = walls_[wi];
-  ContactHistory& h = wall_hist_[static_cast<std::size_t>(wi) * x_.size() + i];
-  F = {};
-  T = {};
-  Vec3 n;         // from the particle towards the wall
-  double gap;     // surface separation, m
-  const Vec3 rel = x_[i] - w.point;
-  if (w.kind == Wall::Kind::Plane) {
-    gap = dot(rel, w.normal) - r_[i];
-    n = -w.normal;
-  } else {
-    const Vec3 radial = rel - dot(rel, w.normal) * w.normal;
-    const double rho = norm(radial);
-    const Vec3 e = rho > 0.0 ? radial * (1.0 / rho) : Vec3{1, 0, 0};
-    gap = w.inside ? (w.radius - rho) - r_[i] : (rho - w.radius) - r_[i];
-    n = w.inside ? e : -e;
-  }
-  const bool bridged = bridge_ && (h.flags & ContactHistory::kBridge);
-  if (gap >= 0.0 && !bridged) {
-    if (h.flags) h = ContactHistory{};
-    return;
-  }
-  const PairMaterial& pm = wall_mat_[static_cast<std::size_t>(wi) * nmat_ + mat_[i]];
-  const Vec3 contact = x_[i] + r_[i] * n;
-  Vec3 vwall = w.velocity;
-  if (w.kind == Wall::Kind::Cylinder && w.omega != 0.0)
-    vwall += w.omega * cross(w.normal, contact - w.point);
-  const Vec3 vrel = v_[i] - vwall + cross(r_[i] * w_[i], n);
-  const double vn = dot(vrel, n);
-  const Vec3 vt = vrel - vn * n;
-  const double alpha = -gap;
-  Vec3 Ft;
-  dry_contact(normal, tangential, pm, bridge_ != nullptr, r_[i], alpha, n, vt, hist_dt, h, F, Ft);
-  if (bridge_ && (h.flags & ContactHistory::kBridge)) {
-    if (gap > bridge_->rupture_distance(r_[i], true)) {
-      h.flags &= ~ContactHistory::kBridge;
-    } else {
-      const BridgeForce bf = bridge_->force({r_[i], r_[i], gap, vn, vt, true});
-      F += bf.fn * n + bf.ft;
-      Ft += bf.ft;
-    }
-  }
-  T = r_[i] * cross(n, Ft);
-}
-
-void Engine::compute_forces(double hist_dt) {
-  // The common law pairs get a pair loop with the laws inlined; any other registered law goes
-  // through the virtual interface. Same arithmetic either way.
-  const bool wb = dynamic_cast<const WaltonBraunLaw*>(tangential_.get()) != nullptr;
-  if (wb && dynamic_cast<const HertzLaw*>(normal_.get()))
-    compute_forces_t<HertzLaw, WaltonBraunLaw>(hist_dt);
-  else if (wb && dynamic_cast<const ThorntonLaw*>(normal_.get()))
-    compute_forces_t<ThorntonLaw, WaltonBraunLaw>(hist_dt);
-  else
-    compute_forces_t<NormalContactLaw, TangentialContactLaw>(hist_dt);
-}
-
-template <class NL, class TL>
-void Engine::compute_forces_t(double hist_dt) {
-  auto t0 = Clock::now();
-  const std::size_t np = nl_.size();
-  const std::size_t n = x_.size();
-  int nthreads = 1;
-#ifdef _OPENMP
-  if (np >= kParallelMin) nthreads = omp_get_max_threads();
-#endif
-  const int nw = static_cast<int>(walls_.size());
-  const Vec3 g = cfg_.gravity;
-  // Walls, gravity and external forces on top of the summed pair terms F and c (= sum n x F_t).
-  auto finish = [&](std::size_t i, Vec3 F, const Vec3& c) {
-    Vec3 T = r_[i] * c;
-    for (int wi = 0; wi < nw; ++wi) {
-      Vec3 Fw, Tw;
-      wall_contact<NL, TL>(static_cast<int>(i), wi, hist_dt, Fw, Tw);
-      wall_force_[static_cast<std::size_t>(wi) * n + i] = Fw;
-      F += Fw;
-      T += Tw;
-    }
-    if (motion_[i] == static_cast<std::uint8_t>(Motion::Free)) F += m_[i] * g + f_ext_[i];
-    f_[i] = F;
-    t_[i] = T;
-  };
-  if (nthreads == 1) {
-    // One thread: accumulate straight into the particles. Pairs are sorted by (i, j), so every
-    // particle receives its terms in ascending partner order: the same additions, in the same
-    // order, as the threaded reduction below, hence the same bits.
-    acc_f_.assign(n, Vec3{});
-    acc_c_.assign(n, Vec3{});
-    for (std::size_t k = 0; k < np; ++k) {
-      Vec3 F, c;
-      if (!compute_pair<NL, TL>(k, hist_dt, F, c)) continue;
-      const std::uint32_t i = nl_.pi[k], j = nl_.pj[k];
-      acc_f_[i] += F;
-      acc_c_[i] += c;
-      acc_f_[j] -= F;
-      acc_c_[j] += c;
-    }
-    timers_.pair_forces += seconds_since(t0);
-    t0 = Clock::now();
-    for (std::size_t i = 0; i < n; ++i) finish(i, acc_f_[i], acc_c_[i]);
-  } else {
-    // One parallel region: pair terms into per-pair slots, a barrier, then each particle sums
-    // its slots in a fixed order (pairs where it is second, ascending partner, then first).
-#pragma omp parallel num_threads(nthreads)
-    {
-#pragma omp for schedule(static)
-      for (std::size_t k = 0; k < np; ++k) {
-        PairOut& o = out_[k];
-        if (!compute_pair<NL, TL>(k, hist_dt, o.f, o.c)) o = PairOut{};
-      }
-#pragma omp master
-      {
-        timers_.pair_forces += seconds_since(t0);
-        t0 = Clock::now();
-      }
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        Vec3 F, c;
-        for (std::uint32_t q = nl_.jstart[i]; q < nl_.jstart[i + 1]; ++q) {
-          const PairOut& o = out_[nl_.jpairs[q]];
-          F -= o.f;
-          c += o.c;
-        }
-        for (std::uint32_t k = nl_.start[i]; k < nl_.start[i + 1]; ++k) {
-          F += out_[k].f;
-          c += out_[k].c;
-        }
-        finish(i, F, c);
-      }
-    }
-  }
-  for (std::size_t gi = 0; gi < groups_.size(); ++gi) {  // wall forces, and driven bodies
-    MotionGroup& G = groups_[gi];
-    Vec3 sum = G.driven ? G.applied_force : Vec3{};
-    for (int p : group_members_[gi]) sum += f_[p];
-    G.force = sum;
-  }
-  timers_.reduce += seconds_since(t0);
-}
+void Engine::compute_forces(double hist_dt) { kernel_->compute(*this, hist_dt); }
 
 void Engine::update_prescribed() {
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
@@ -555,6 +333,13 @@ const ContactHistory* Engine::pair_history(int i, int j) const {
   const auto b = nl_.pj.begin() + nl_.start[i], e = nl_.pj.begin() + nl_.start[i + 1];
   const auto it = std::lower_bound(b, e, static_cast<std::uint32_t>(j));
   return it != e && *it == static_cast<std::uint32_t>(j) ? &hist_[it - nl_.pj.begin()] : nullptr;
+}
+
+Vec3 Engine::pair_force(int i, int j) const {
+  const ContactHistory* h = pair_history(i, j);
+  if (!h) throw std::logic_error("DEM: pair_force of a pair that is not listed");
+  const Vec3 f = out_[h - hist_.data()].f;
+  return i < j ? f : -f;
 }
 
 double Engine::kinetic_energy() const {

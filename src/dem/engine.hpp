@@ -127,6 +127,9 @@ class Engine {
   Vec3 wall_force(int wall) const;        // total force the particles exert on a wall, N
   // Contact history of a pair / a particle-wall contact (nullptr when the pair is not listed).
   const ContactHistory* pair_history(int i, int j) const;
+  // Contact force on i from j (i < j: the pair's first body) in the last force pass: zero when
+  // they did not interact. Includes damping and bridges. Throws if the pair is not listed.
+  Vec3 pair_force(int i, int j) const;
   const ContactHistory& wall_history(int wall, int i) const {
     return wall_hist_[static_cast<std::size_t>(wall) * x_.size() + i];
   }
@@ -168,12 +171,13 @@ class Engine {
   bool needs_rebuild() const;
   void compute_forces(double hist_dt);
   template <class NL, class TL>
-  void compute_forces_t(double hist_dt);
-  // Force on i (j gets -F) and c = n x F_t of pair k; false when the pair does not interact.
-  template <class NL, class TL>
-  bool compute_pair(std::size_t k, double hist_dt, Vec3& F, Vec3& c);
-  template <class NL, class TL>
-  void wall_contact(int i, int wall, double hist_dt, Vec3& F, Vec3& T);
+  friend class PairKernel;  // the force pass, compiled per law (dem/pair_kernel.hpp)
+  // Reduced mass of a pair; a body that contact forces do not move counts as infinitely heavy.
+  double reduced_mass(std::size_t i, std::size_t j) const {
+    const double s = inv_mc_[i] + inv_mc_[j];
+    return s > 0.0 ? 1.0 / s : m_[i] * m_[j] / (m_[i] + m_[j]);
+  }
+  double wall_mass(std::size_t i) const { return m_[i]; }
   void integrate_first_half();
   void integrate_second_half();
   void update_prescribed();
@@ -187,11 +191,13 @@ class Engine {
   std::unique_ptr<NormalContactLaw> normal_;
   std::unique_ptr<TangentialContactLaw> tangential_;
   std::unique_ptr<LiquidBridgeLaw> bridge_;
+  std::unique_ptr<ForceKernel> kernel_;  // from normal_->make_kernel(*tangential_)
   double rupture_max_ = 0.0;  // largest bridge rupture distance in the system, m
 
   // particles (structure of arrays)
   std::vector<Vec3> x_, v_, w_, f_, t_, f_ext_, x_build_;
   std::vector<double> r_, m_, inv_m_, inv_I_;
+  std::vector<double> inv_mc_;  // 1/m for free particles, 0 for bodies contacts do not move
   std::vector<std::uint16_t> mat_;
   std::vector<std::uint8_t> motion_;
   std::vector<std::int32_t> group_;

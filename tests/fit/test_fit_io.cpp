@@ -83,7 +83,7 @@ TEST_F(FitIo, CsvErrorsNameFileLineAndColumn) {
             std::string::npos);
 }
 
-// The layout of src/dem/scenes/shear_cell_dem.cpp: root attributes `scene` and `case` (the
+// The layout of src/dem/scenes/shear_cell.cpp: root attributes `scene` and `case` (the
 // resolved TOML), steady_mean / steady_se on /shear_cell/series/<name>, mean / se on
 // /shear_cell/intruders/slopes.
 struct DemRun {

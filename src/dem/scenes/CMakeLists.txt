@@ -1,2 +1,5 @@
-# DEM scenes of issue 6 (shear cell, tumbler) and the probes they share.
-target_sources(segflow_core PRIVATE scene_common.cpp probes.cpp shear_cell_dem.cpp tumbler_dem.cpp)
+# DEM scenes: one file per scene, named after the scene it registers (impact.cpp registers
+# `impact`, ...), plus the helpers they share (scene_common, probes). Globbed: a new scene is a
+# new file here.
+file(GLOB SEGFLOW_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+target_sources(segflow_core PRIVATE ${SEGFLOW_SCENE_SOURCES})

@@ -233,7 +233,6 @@ SlabStress slab_stress(const Engine& e, const ContactGraph& g, const std::vector
   SlabStress st;
   if (!(b > a)) return st;
   const auto& x = e.positions();
-  const auto& r = e.radii();
   double syy = 0, sxy = 0;
   for (std::size_t i = 0; i < g.partners.size(); ++i)
     for (std::uint32_t j : g.partners[i]) {
@@ -243,18 +242,8 @@ SlabStress slab_stress(const Engine& e, const ContactGraph& g, const std::vector
       if (!(w > 0)) continue;
       const ContactHistory* h = e.pair_history(static_cast<int>(i), static_cast<int>(j));
       if (!h) continue;
-      const Vec3 dvec = e.separation(x[i], x[j]);
-      const double dist = norm(dvec);
-      const double alpha = r[i] + r[j] - dist;
-      if (!(alpha > 0)) continue;
-      const Vec3 n = dvec * (1.0 / dist);
-      NormalHistory nh = h->nh;  // a copy: evaluating must not advance the history
-      double ca = 0;
-      const double R = r[i] * r[j] / (r[i] + r[j]);
-      const double fn = e.normal_law().force(e.pair_material(e.material_of(static_cast<int>(i)),
-                                                             e.material_of(static_cast<int>(j))),
-                                             R, alpha, nh, ca);
-      const Vec3 f_on_i = h->ft - fn * n;  // i < j: the history holds the first body's force
+      if (!(h->flags & ContactHistory::kTouching)) continue;
+      const Vec3 f_on_i = e.pair_force(static_cast<int>(i), static_cast<int>(j));  // i < j
       const Vec3 f_low = x[i].y <= x[j].y ? f_on_i : -f_on_i;
       syy += -f_low.y * w;
       sxy += f_low.x * w;

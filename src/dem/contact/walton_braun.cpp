@@ -3,16 +3,27 @@
 //   |F_t| <= mu F_n (Coulomb; on sliding the force is scaled back onto the cone).
 // Ds is the relative tangential displacement of the contact point in the step; the engine rotates
 // the stored F_t into the current contact plane (keeping its magnitude) before this update.
+// When the normal law asks for tangential damping (hertz_damped), -eta_t v_t is added inside the
+// Coulomb cap (see IncrementalSpring in dem/contact_law.hpp).
 // Reference: Walton & Braun, J. Rheol. 30 (1986) 949; Thornton & Yin, Powder Technol. 65 (1991) 153.
 // Regime: spheres, small tangential displacement between updates (|Ds| << a), quasi-static friction.
 // Parameters (per material): G from E and nu (Pa), mu (-).
-// The class lives in walton_braun.hpp so that the engine can inline it; this file registers it.
-#include <cmath>
-
-#include "models/contact/walton_braun.hpp"
+#include "dem/contact_law.hpp"
 
 namespace segflow::dem {
 namespace {
+
+class WaltonBraunLaw final : public TangentialContactLaw {
+ public:
+  Vec3 update(const PairMaterial& m, const NormalForce& nf, const Vec3& vt, double dt,
+              Vec3& spring) const override {
+    return form_.update(m, nf, vt, dt, spring);
+  }
+  const IncrementalSpring* as_incremental_spring() const override { return &form_; }
+
+ private:
+  IncrementalSpring form_{8.0};
+};
 
 const TangentialLawRegistry::Registration reg({
     "walton_braun",

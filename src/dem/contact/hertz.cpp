@@ -3,13 +3,25 @@
 // Regime: frictionless elastic spheres, alpha << R*, impact speed well below the yield velocity.
 // Parameters (per material): E (Pa), nu (-). The same as `thornton` with yield_stress = inf,
 // kept separate so that purely elastic runs need no yield stress and do no yield checks.
-// The class lives in hertz.hpp so that the engine can inline it; this file registers it.
 #include <cmath>
 
-#include "models/contact/hertz.hpp"
+#include "dem/pair_kernel.hpp"
 
 namespace segflow::dem {
 namespace {
+
+class HertzLaw final : public InlinedNormalLaw<HertzLaw> {
+ public:
+  NormalForce force(const PairMaterial& m, const NormalInput& in, NormalHistory&) const final {
+    NormalForce out;
+    out.a = std::sqrt(in.R * in.alpha);
+    out.fn = (4.0 / 3.0) * m.E_star * out.a * in.alpha;  // sqrt(R) alpha^{3/2} = a alpha
+    return out;
+  }
+  double stored_energy(const PairMaterial& m, double R, double alpha, const NormalHistory&) const final {
+    return alpha > 0.0 ? (8.0 / 15.0) * m.E_star * std::sqrt(R) * alpha * alpha * std::sqrt(alpha) : 0.0;
+  }
+};
 
 const NormalLawRegistry::Registration reg({
     "hertz",
