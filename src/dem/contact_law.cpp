@@ -6,6 +6,11 @@
 
 namespace segflow::dem {
 
+// `segflow list contact|tangential|bridge` and `segflow describe NAME`.
+const bool normal_listed = add_to_catalogue<NormalLawRegistry>("contact");
+const bool tangential_listed = add_to_catalogue<TangentialLawRegistry>("tangential");
+const bool bridge_listed = add_to_catalogue<BridgeLawRegistry>("bridge");
+
 PairMaterial combine(const Material& a, const Material& b) {
   // A rigid body (E = inf) contributes zero compliance: 1/inf = 0.
   PairMaterial p;
