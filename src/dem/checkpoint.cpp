@@ -113,7 +113,31 @@ std::vector<Vec3> to_vec3(const std::vector<double>& d) {
 
 }  // namespace
 
-void write_checkpoint(const Engine& engine, const std::string& path) {
+void write_scene(hid_t f, const SceneState& scene) {
+  if (scene.empty()) return;
+  const hid_t g = H5Gcreate2(f, "scene", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  check(g < 0 ? -1 : 0, "create group scene");
+  for (const auto& [name, v] : scene) write_doubles(g, name.c_str(), v.data(), v.size(), 1);  // empty: absent
+  H5Gclose(g);
+}
+
+herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* out) {
+  static_cast<std::vector<std::string>*>(out)->push_back(name);
+  return 0;
+}
+
+SceneState read_scene(hid_t f) {
+  SceneState scene;
+  if (H5Lexists(f, "scene", H5P_DEFAULT) <= 0) return scene;
+  const hid_t g = H5Gopen2(f, "scene", H5P_DEFAULT);
+  std::vector<std::string> names;
+  H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &names);
+  for (const auto& n : names) read_any(g, n.c_str(), H5T_NATIVE_DOUBLE, scene[n], 1);
+  H5Gclose(g);
+  return scene;
+}
+
+void write_checkpoint(const Engine& engine, const std::string& path, const SceneState& scene) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
   const Engine::State s = engine.save_state();
   const std::string tmp = path + ".tmp";
@@ -145,12 +169,13 @@ void write_checkpoint(const Engine& engine, const std::string& path) {
     write_doubles(f.id, "wall_history", d.data(), s.wall_hist.size(), 7);
     write_u32(f.id, "wall_flags", fl.data(), fl.size());
     if (!s.wall_force.empty()) write_doubles(f.id, "wall_force", &s.wall_force[0].x, s.wall_force.size(), 3);
+    write_scene(f.id, scene);
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw NumericalError("cannot rename " + tmp + " to " + path);
 }
 
-void read_checkpoint(Engine& engine, const std::string& path) {
+SceneState read_checkpoint(Engine& engine, const std::string& path) {
   H5File f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)};
   if (f.id < 0) throw InputError("cannot open checkpoint file '" + path + "'");
   if (read_attr(f.id, "format") != kFormat)
@@ -180,6 +205,7 @@ void read_checkpoint(Engine& engine, const std::string& path) {
   if (s.pair_i.size() != s.pair_j.size() || s.pair_i.size() != s.pair_hist.size())
     throw InputError("checkpoint '" + path + "' is inconsistent (pair arrays differ in length)");
   engine.restore_state(s);
+  return read_scene(f.id);
 }
 
 }  // namespace segflow::dem
