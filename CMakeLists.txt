@@ -80,7 +80,7 @@ target_link_libraries(segflow_core_whole INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE
 add_library(segflow::core ALIAS segflow_core_whole)
 
 # Each folder adds its own sources: touching one folder adds one piece.
-foreach(dir src/core src/time src/measure src/continuum src/io src/dem src/dem/scenes src/dem/contact models)
+foreach(dir src/core src/time src/measure src/continuum src/io src/dem src/dem/scenes src/dem/contact src/dem/lammps models src/parallel)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -10,6 +10,7 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
   libcairo2-dev fonts-dejavu-core
+  libopenmpi-dev openmpi-bin lammps
 )
 
 missing=()

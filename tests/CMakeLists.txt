@@ -19,3 +19,4 @@ add_subdirectory(regression)  # steady IS against stored DEM references (validat
 add_test(NAME install_tree_resolves_named_cases
          COMMAND bash -c "set -e; p=$(mktemp -d); cmake --install '${PROJECT_BINARY_DIR}' --prefix \"$p\" >/dev/null; \
 cd /; \"$p/bin/segflow\" check shear_cell | grep -q \"$p/share/segflow/cases/shear_cell.toml\"; rm -rf \"$p\"")
+add_subdirectory(mpi)  # mpirun sweeps against the serial sweep (issue 16), when OpenMPI is installed

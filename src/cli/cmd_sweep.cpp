@@ -1,4 +1,5 @@
-// `segflow sweep --case C --vary key=a:b:n [--vary key2=...]`: scale-up and sensitivity studies.
+// `segflow sweep --case C --vary key=a:b:n [--vary key2=...]`: scale-up and sensitivity studies,
+// on threads, or over MPI ranks when started by mpirun (src/parallel/mpi_sweep.hpp).
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -8,6 +9,7 @@
 #include "continuum/sweep.hpp"
 #include "core/case_paths.hpp"
 #include "io/png_image.hpp"
+#include "parallel/mpi_sweep.hpp"
 
 namespace segflow::cli {
 namespace {
@@ -15,7 +17,34 @@ namespace {
 std::string case_name, model, out, scale;
 std::vector<std::string> sets, varies;
 int jobs = 2;
+CLI::Option* jobs_opt = nullptr;
 bool quiet = false, no_plots = false, scale_boxes = false;
+
+// One curve of IS_steady against the first key per value of the second key.
+void write_plot(const parallel::SweepTable& t, const std::string& path) {
+  const auto& axes = t.axes;
+  std::map<std::string, PlotSeries> curves;
+  for (std::size_t k = 0; k < t.ok.size(); ++k) {
+    if (!t.ok[k]) continue;
+    const auto v = t.values(k);
+    const std::string label =
+        axes.size() > 1 ? axes[1].key + " = " + v[1] : (scale.empty() ? "IS_steady" : "IS_steady, " + scale + " scale-up");
+    auto& c = curves[label];
+    c.label = label;
+    c.x.push_back(std::stod(v[0]));
+    c.y.push_back(t.IS[k]);
+  }
+  std::vector<PlotSeries> series;
+  int k = 0;
+  for (auto& [_, c] : curves) {
+    c.colour = colour_map(curves.size() == 1 ? 1.0 : static_cast<double>(k++) / (curves.size() - 1));
+    if (c.colour[0] > 0.9 && c.colour[1] > 0.9) c.colour = {0.3, 0.3, 0.3};  // white is invisible
+    c.markers = false;
+    series.push_back(c);
+  }
+  const std::string png = (std::filesystem::path(out).parent_path() / std::filesystem::path(out).stem()).string() + ".png";
+  save_line_plot(png, series, axes[0].key, "steady IS", "steady IS, " + std::filesystem::path(path).stem().string());
+}
 
 int sweep() {
   const std::string path = resolve_case_path(case_name);
@@ -28,38 +57,21 @@ int sweep() {
   if (out.empty()) out = std::filesystem::path(path).stem().string() + "_sweep.csv";
   const auto dir = std::filesystem::absolute(out).parent_path();
   if (!std::filesystem::is_directory(dir)) throw InputError("output directory '" + dir.string() + "' does not exist");
-  const SweepResult s = run_sweep(path, base, axes, jobs, !quiet, ScaleRule{scale, scale_boxes});
+  const ScaleRule rule{scale, scale_boxes};
+  // Under mpirun every rank runs units of the grid, one thread each unless --jobs says otherwise.
+  const parallel::SweepTable t =
+      parallel::launched_by_mpi()
+          ? parallel::run_sweep_mpi(path, base, axes, rule, jobs_opt->count() ? jobs : 1, !quiet)
+          : parallel::table_of(run_sweep(path, base, axes, jobs, !quiet, rule));
+  if (!t.root) return t.exit_code;  // rank 0 writes and reports
   const std::string tmp = out + ".tmp";
-  std::ofstream(tmp) << sweep_csv(s);
+  std::ofstream(tmp) << t.csv;
   std::filesystem::rename(tmp, out);
-  // One curve of IS_steady against the first key per value of the second key.
-  if (!no_plots) {
-    std::map<std::string, PlotSeries> curves;
-    for (const auto& p : s.points) {
-      if (!p.ok) continue;
-      const std::string label = axes.size() > 1 ? axes[1].key + " = " + p.values[1]
-                                                : (scale.empty() ? "IS_steady" : "IS_steady, " + scale + " scale-up");
-      auto& c = curves[label];
-      c.label = label;
-      c.x.push_back(std::stod(p.values[0]));
-      c.y.push_back(p.result.IS_steady);
-    }
-    std::vector<PlotSeries> series;
-    int k = 0;
-    for (auto& [_, c] : curves) {
-      c.colour = colour_map(curves.size() == 1 ? 1.0 : static_cast<double>(k++) / (curves.size() - 1));
-      if (c.colour[0] > 0.9 && c.colour[1] > 0.9) c.colour = {0.3, 0.3, 0.3};  // white is invisible
-      c.markers = false;
-      series.push_back(c);
-    }
-    const std::string png = (std::filesystem::path(out).parent_path() / std::filesystem::path(out).stem()).string() + ".png";
-    save_line_plot(png, series, axes[0].key, "steady IS", "steady IS, " + std::filesystem::path(path).stem().string());
-  }
-  long failed = 0;
-  for (const auto& p : s.points) failed += !p.ok;
-  std::cout << "sweep: " << s.points.size() << " runs (" << failed << " failed) in " << s.wall_s << " s -> " << out << "\n";
-  std::cout << sweep_csv(s);
-  return failed ? 3 : 0;
+  if (!no_plots) write_plot(t, path);
+  std::cout << "sweep: " << t.ok.size() << " runs (" << t.failed << " failed) in " << t.wall_s << " s";
+  if (parallel::launched_by_mpi()) std::cout << " on " << t.ranks << " MPI ranks (" << t.units << " work units)";
+  std::cout << " -> " << out << "\n" << t.csv;
+  return t.failed ? 3 : 0;
 }
 
 const Commands::Registration reg({"sweep", "run a case over a grid of one or two keys (e.g. RPM x fill) and tabulate steady IS",
@@ -78,7 +90,7 @@ const Commands::Registration reg({"sweep", "run a case over a grid of one or two
                                                  "with --scale: output.box_size grows with D too (similar IS boxes, the "
                                                  "same box count); default: the case's box size (a sampler of fixed size)");
                                     sub.add_option("--out", out, "CSV file (default <case>_sweep.csv); a PNG goes next to it");
-                                    sub.add_option("--jobs", jobs, "runs in parallel (threads)")->check(CLI::Range(1, 256));
+                                    jobs_opt = sub.add_option("--jobs", jobs, "runs in parallel (threads; under mpirun: per rank, default 1)")->check(CLI::Range(1, 256));
                                     sub.add_flag("--quiet", quiet, "no progress bar");
                                     sub.add_flag("--no-plots", no_plots, "no PNG");
                                     return sweep;
