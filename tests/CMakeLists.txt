@@ -20,3 +20,4 @@ add_test(NAME install_tree_resolves_named_cases
          COMMAND bash -c "set -e; p=$(mktemp -d); cmake --install '${PROJECT_BINARY_DIR}' --prefix \"$p\" >/dev/null; \
 cd /; \"$p/bin/segflow\" check shear_cell | grep -q \"$p/share/segflow/cases/shear_cell.toml\"; rm -rf \"$p\"")
 add_subdirectory(mpi)  # mpirun sweeps against the serial sweep (issue 16), when OpenMPI is installed
+add_subdirectory(lammps)  # LAMMPS dump reader and export/import round trip (issue 16)

@@ -121,6 +121,8 @@ class Engine {
   Vec3& velocity(int i) { return v_[i]; }
   Vec3& angular_velocity(int i) { return w_[i]; }
   MotionGroup& motion_group(int g) { return groups_[g]; }
+  const MotionGroup& motion_group(int g) const { return groups_[g]; }
+  const std::vector<Vec3>& external_forces() const { return f_ext_; }
   const std::vector<Wall>& walls() const { return walls_; }
   const std::vector<Material>& materials() const { return materials_; }
   Motion motion(int i) const { return static_cast<Motion>(motion_[i]); }

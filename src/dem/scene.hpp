@@ -13,10 +13,16 @@
 
 namespace segflow::dem {
 
+class Engine;
+
 struct SceneContext {
   bool progress = true;          // show a progress bar on long runs
   std::string restart_from;      // checkpoint to continue from ("" = fresh start)
   std::string checkpoint_to;     // write a checkpoint at the end ("" = none)
+  // Called once the scene is built, before its first step, with the engine and the scene's own
+  // numbers for its drive and measurements (`layout`); returning true ends the run there with an
+  // empty summary. The LAMMPS export reads the built scene this way (src/dem/lammps).
+  std::function<bool(const Engine&, const nlohmann::json& layout)> built;
 };
 
 struct Scene {

@@ -867,6 +867,16 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   const Schedule sc = schedule(c, sp, cell.eng->dt());
   LidControl lc = start_lid(cell, sp, g, sc.t_compress);
   lc.lid_c = lid_damping(c, cell, sp);
+  // The LAMMPS export (src/dem/lammps) reads the built cell and the numbers of its drive here.
+  if (ctx.built && ctx.built(*cell.eng, {{"y_bottom", g.y_b}, {"y_top", cell.top_surface(g)},
+                                         {"y_aim", sp.cp ? g.y_b + sp.depth : g.y_t_target},
+                                         {"v_descend", lc.descending ? -cell.eng->motion_group(cell.lid_group).velocity.y : 0.0},
+                                         {"lid_group", cell.lid_group}, {"lid_damping", lc.lid_c}, {"pressure", sp.P_set},
+                                         {"area", sp.A}, {"gamma_nominal", sp.gamma_nom}, {"total_steps", sc.total_steps},
+                                         {"sample_steps", sc.sample_steps}, {"t_settle", sc.t_settle},
+                                         {"intruder_force", sp.f_intr}, {"core_margin", sp.margin}, {"bin_width", rec.bw},
+                                         {"wall_diameter", g.dw}}))
+    return {};
   if (!ctx.restart_from.empty()) {  // continue the run (and its series) where the checkpoint left it
     const SceneState st = read_checkpoint(*cell.eng, ctx.restart_from);
     if (!st.count("shear_cell"))

@@ -580,6 +580,11 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   const long settle_steps = ctx.restart_from.empty() ? std::lround(c.real("tumbler.settle_time") / dt) : 0;
   o.T_rev = s.omega > 0 ? 2.0 * M_PI / s.omega : 0.0;
   const long rot_steps = std::lround(c.real("tumbler.revolutions") * o.T_rev / dt);
+  const long sample_every = std::max<long>(1, std::lround(o.T_rev / c.integer("tumbler.samples_per_revolution") / dt));
+  // The LAMMPS export (src/dem/lammps) reads the built drum and the numbers of its drive here.
+  if (ctx.built && ctx.built(eng, {{"settle_steps", settle_steps}, {"rot_steps", rot_steps}, {"omega", s.omega},
+                                   {"wall_group", dr.grp}, {"radius", s.R}, {"g", s.g}, {"sample_every", sample_every}}))
+    return {};
   for (long k = 0; k < settle_steps; ++k) {
     eng.step();
     if (k % 2000 == 0) bar.update(static_cast<double>(k) / std::max<long>(settle_steps + rot_steps, 1), "settling");
@@ -593,8 +598,6 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   rec.lay_n.assign(nlb, 0.0);
   const double t_layer0 = c.real("tumbler.layer_from_revolution") * o.T_rev;
   eng.motion_group(dr.grp).omega = s.omega;
-  const long spr = c.integer("tumbler.samples_per_revolution");
-  const long sample_every = std::max<long>(1, std::lround(o.T_rev / spr / dt));
   if (ctx.restart_from.empty()) {
     rec.t_rot0 = eng.time();
     sample(dr, s, obs, t_layer0, rec);

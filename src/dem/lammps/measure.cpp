@@ -1,0 +1,44 @@
+#include "dem/lammps/measure.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "dem/lammps/export.hpp"
+
+namespace segflow::dem::lammps {
+
+namespace {
+// The dump must hold the exported scene: the same atoms with the same radii.
+void check_frames(const BuiltScene& b, const std::vector<DumpFrame>& fr, const std::string& first_dump) {
+  const auto& f = fr.front();
+  if (f.id.size() != b.radius.size())
+    throw InputError(first_dump + ":4: " + std::to_string(f.id.size()) + " atoms, but the case's scene has " +
+                     std::to_string(b.radius.size()) + ": this dump is not from this case's export");
+  for (std::size_t k = 0; k < f.id.size(); ++k) {
+    if (f.id[k] != static_cast<long>(k) + 1)
+      throw InputError(first_dump + ": atom ids must be 1.." + std::to_string(f.id.size()) + " (as exported); id " +
+                       std::to_string(f.id[k]) + " found");
+    if (std::abs(f.radius[k] - b.radius[k]) > 1e-9 * b.radius[k])
+      throw InputError(first_dump + ": atom " + std::to_string(k + 1) + " has radius " + std::to_string(f.radius[k]) +
+                       " m, the case's scene " + std::to_string(b.radius[k]) + " m: this dump is not from this case's export");
+  }
+  for (const auto& x : fr)
+    if (!x.has_forces())
+      throw InputError(first_dump + ": the frames need fx fy fz (wall loads); dump as the exported deck does");
+}
+}  // namespace
+
+nlohmann::json measure_lammps(const Case& c, const std::vector<std::string>& dumps, Hdf5File& out,
+                              const std::string& scratch_dir) {
+  if (dumps.empty()) throw InputError("segflow dem measure: give at least one --lammps-dump FILE");
+  const std::vector<DumpFrame> frames = read_lammps_dumps(dumps);
+  const BuiltScene b = build_scene(c, scratch_dir);
+  check_frames(b, frames, dumps.front());
+  const std::string kind = c.str("scene.kind");
+  out.attr("/", "source", std::string("LAMMPS dumps, measured by segflow dem measure"));
+  if (kind == "shear_cell") return measure_shear_cell(c, b, frames, out);
+  c.fail("scene.kind", "segflow dem measure reads LAMMPS dumps of: shear_cell (the tumbler's measurement is not "
+                       "yet shared by its scene)");
+}
+
+}  // namespace segflow::dem::lammps
