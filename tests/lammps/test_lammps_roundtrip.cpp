@@ -1,0 +1,85 @@
+// Export -> LAMMPS -> measure, against segflow's own run of the same scene (issue 16 §2): a small
+// shear cell with the elastic Hertz + Walton-Braun law (the one pair granular reproduces exactly,
+// contact_translation.hpp), run by `mpirun -n 2 lmp`. The imported mu_eff, phi and z must equal
+// segflow's within 3 % or 2 combined standard errors (batch means), whichever is larger.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CmdResult {
+  int status = -1;
+  std::string output;
+};
+CmdResult run(const std::string& cmd) {
+  CmdResult r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+nlohmann::json json_of(const CmdResult& r) { return nlohmann::json::parse(r.output.substr(r.output.find('{'))); }
+
+// ~500 free particles, 16 strains: about a minute for each code on one core.
+const std::string kSets =
+    " --set 'dem.normal_law=\"hertz\"' --set shear.length_x=6 --set shear.length_z=5 --set shear.depth=12"
+    " --set shear.core_margin=2.5 --set shear.strain=16 --set shear.settle_strain=5 --set intruder.count=4"
+    " --set intruder.fit_from_strain=5 --set intruder.window_strain=8";
+
+}  // namespace
+
+TEST(LammpsRoundTrip, ShearCellMatchesSegflowsOwnRun) {
+  const fs::path dir = fs::temp_directory_path() / ("segflow_lammps_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string seg = "'" SEGFLOW_BINARY "'";
+  const CmdResult own = run(seg + " dem --case shear_cell_dem" + kSets + " --threads 1 --quiet --json --out '" +
+                            (dir / "own.h5").string() + "'");
+  ASSERT_EQ(own.status, 0) << own.output;
+  const CmdResult ex = run(seg + " dem export --format lammps shear_cell_dem '" + dir.string() + "'" + kSets);
+  ASSERT_EQ(ex.status, 0) << ex.output;
+  const CmdResult lmp = run("cd '" + dir.string() + "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " SEGFLOW_MPIRUN
+                            " -n 2 --oversubscribe " SEGFLOW_LMP " -in in.segflow -log log.lammps -screen none");
+  ASSERT_EQ(lmp.status, 0) << lmp.output;
+  const CmdResult ms = run(seg + " dem measure --lammps-dump '" + (dir / "dump.segflow").string() +
+                           "' --case shear_cell_dem" + kSets + " --json --out '" + (dir / "lammps.h5").string() + "'");
+  ASSERT_EQ(ms.status, 0) << ms.output;
+  const auto a = json_of(own), b = json_of(ms);
+  for (const char* k : {"mu_eff", "phi", "z"}) {
+    const double x = a[k], y = b[k], sx = a[std::string(k) + "_se"], sy = b[std::string(k) + "_se"];
+    ASSERT_TRUE(std::isfinite(x) && std::isfinite(y)) << k;
+    const double tol = std::max(0.03 * std::abs(x), 2.0 * std::hypot(sx, sy));
+    EXPECT_NEAR(y, x, tol) << k << ": segflow " << x << " +- " << sx << ", LAMMPS " << y << " +- " << sy;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(LammpsRoundTrip, DumpOfAnotherCaseIsRejected) {
+  const fs::path dir = fs::temp_directory_path() / ("segflow_lammps_other_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string seg = "'" SEGFLOW_BINARY "'";
+  // A dump with the right format but two atoms: not this case's scene; no output is written.
+  const std::string dump = (dir / "other.dump").string();
+  FILE* f = fopen(dump.c_str(), "w");
+  fputs("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp ff pp\n0 1\n0 1\n0 1\n"
+        "ITEM: ATOMS id type radius x y z vx vy vz fx fy fz\n1 1 0.0045 0.1 0.1 0.1 0 0 0 0 0 0\n"
+        "2 1 0.0045 0.2 0.2 0.2 0 0 0 0 0 0\n", f);
+  fclose(f);
+  const CmdResult ms = run(seg + " dem measure --lammps-dump '" + dump + "' --case shear_cell_dem --out '" +
+                           (dir / "x.h5").string() + "'");
+  EXPECT_EQ(ms.status, 2) << ms.output;
+  EXPECT_NE(ms.output.find(dump + ":4: 2 atoms"), std::string::npos) << ms.output;
+  EXPECT_FALSE(fs::exists(dir / "x.h5"));
+  fs::remove_all(dir);
+}
