@@ -8,7 +8,7 @@
 #include <cmath>
 #include <memory>
 
-#include "continuum/intensity.hpp"
+#include "measure/intensity.hpp"
 #include "core/error.hpp"
 #include "dem/dem_case.hpp"
 #include "dem/engine.hpp"
