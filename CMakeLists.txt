@@ -11,6 +11,12 @@ endif()
 
 option(SEGFLOW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEGFLOW_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
+option(SEGFLOW_FUZZ "Build the libFuzzer targets (clang) instead of segflow" OFF)
+option(SEGFLOW_SANITIZE "Build everything with -fsanitize=address,undefined (.ci/sanitize)" OFF)
+if(SEGFLOW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Every dependency comes from Debian; a missing one names its apt package.
 macro(segflow_require pkg aptname)
@@ -51,6 +57,12 @@ endif()
 find_package(OpenMP QUIET)
 if(NOT OpenMP_CXX_FOUND)
   message(FATAL_ERROR "segflow needs OpenMP. Install it with:  apt-get install libomp-dev (or use g++'s libgomp)")
+endif()
+
+if(SEGFLOW_FUZZ)  # a separate clang build tree with only the fuzz targets (.ci/fuzz)
+  find_package(tomlplusplus REQUIRED CONFIG)
+  add_subdirectory(tests/fuzz)
+  return()
 endif()
 
 # Cases are found from the build tree and after install (see src/core/case_paths.cpp).

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
   libcairo2-dev fonts-dejavu-core
   libopenmpi-dev openmpi-bin lammps
+  clang libclang-rt-dev  # .ci/fuzz: libFuzzer (the sanitizer build uses g++)
 )
 
 missing=()

@@ -11,6 +11,7 @@
 #include "dem/lammps/export.hpp"
 #include "dem/lammps/measure.hpp"
 #include "dem/scene.hpp"
+#include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace segflow::cli {
@@ -109,12 +110,8 @@ int run_dem() {
   const Case c = dem::load_dem_case(raw);
   std::string out = opt.out;
   if (out.empty()) out = std::filesystem::path(path).stem().string() + "_dem.h5";
-  const auto dir = std::filesystem::absolute(out).parent_path();
-  if (!std::filesystem::is_directory(dir))
-    throw InputError("output directory '" + dir.string() + "' (from --out) does not exist");
-  if (!opt.checkpoint.empty() &&
-      !std::filesystem::is_directory(std::filesystem::absolute(opt.checkpoint).parent_path()))
-    throw InputError("directory of checkpoint '" + opt.checkpoint + "' (from --checkpoint) does not exist");
+  check_destination(out, "--out");  // every destination before any work (exit 2)
+  if (!opt.checkpoint.empty()) check_destination(opt.checkpoint, "--checkpoint");
   if (!opt.restart.empty() && !std::filesystem::exists(opt.restart))
     throw InputError("restart checkpoint '" + opt.restart + "' (from --restart) does not exist");
   if (opt.threads > 0) omp_set_num_threads(opt.threads);

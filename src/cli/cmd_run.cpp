@@ -7,6 +7,7 @@
 #include "continuum/runner.hpp"
 #include "core/case_paths.hpp"
 #include "continuum/continuum_writer.hpp"
+#include "io/output_generation.hpp"
 #include "io/png_image.hpp"
 
 namespace segflow::cli {
@@ -16,11 +17,29 @@ void add_run_options(CLI::App& app, RunOptions& o, bool case_required) {
   if (case_required) c->required();
   app.add_option("--model", o.model, "segregation closure (overrides closure.model); see `segflow list models`");
   app.add_option("--set", o.sets, "override a case key: --set table.key=value (validated like the file)")->take_all();
-  app.add_option("--out", o.out, "HDF5 output file (default: <case>_<model>.h5); PNG/XDMF sidecars go next to it");
+  app.add_option("--out", o.out, "HDF5 output file (default: <case>_out/<case>_<model>.h5); PNG/XDMF sidecars go next to it");
   app.add_flag("--json", o.json, "print one JSON summary object on stdout instead of the text summary");
   app.add_flag("--quiet", o.quiet, "no progress bar");
   app.add_flag("--no-plots", o.no_plots, "do not write PNG pictures");
 }
+
+namespace {
+// The default output folder; removed again if the run fails before anything was written to it.
+struct DefaultFolder {
+  std::filesystem::path path;
+  bool created = false;
+  void create(const std::string& name) {
+    path = name;
+    std::error_code ec;
+    created = std::filesystem::create_directory(path, ec);
+    if (ec) throw InputError("cannot create the output folder '" + name + "': " + ec.message() + " (give --out)");
+  }
+  ~DefaultFolder() {
+    std::error_code ec;
+    if (created && std::filesystem::is_empty(path, ec)) std::filesystem::remove(path, ec);
+  }
+};
+}  // namespace
 
 int run_continuum_case(const RunOptions& o) {
   const std::string path = resolve_case_path(o.case_name);
@@ -28,22 +47,26 @@ int run_continuum_case(const RunOptions& o) {
   for (const auto& s : o.sets) overrides.push_back(parse_override(s));
   if (!o.model.empty()) overrides.push_back({"closure.model", o.model});
   auto L = load_continuum_case(RawCase::from_file(path), overrides);
-  std::string out = o.out;
-  if (out.empty()) out = std::filesystem::path(path).stem().string() + "_" + L->closure_name + ".h5";
-  // Fail on an unwritable destination before spending time on the run.
-  const auto dir = std::filesystem::absolute(out).parent_path();
-  if (!std::filesystem::is_directory(dir))
-    throw InputError("output directory '" + dir.string() + "' (from --out) does not exist");
+  std::filesystem::path out = o.out;
+  DefaultFolder folder;
+  if (out.empty()) {  // default: a folder named after the case, in the current directory
+    const std::string stem = std::filesystem::path(path).stem().string();
+    folder.create(stem + "_out");
+    out = folder.path / (stem + "_" + L->closure_name + ".h5");
+  }
+  // Every destination is checked (and the staging directory made) before the run.
+  OutputGeneration gen(out);
   const ContinuumResult r = run_continuum(*L->problem, L->numerics, !o.quiet && !o.json);
-  write_continuum_h5(out, *L, r);
+  write_continuum_h5(gen.staged_main(), *L, r);
   if (!o.no_plots) {
-    const auto stem = (std::filesystem::path(out).parent_path() / std::filesystem::path(out).stem()).string();
+    const std::string stem = gen.staged_stem();
     write_continuum_pictures(stem, *L, r);
     save_line_plot(stem + "_IS.png", {{r.t, r.IS, {0.1, 0.3, 0.7}, "IS", false}}, "t (s)", "IS",
                    "intensity of segregation, " + L->geometry + " / " + L->closure_name);
   }
-  if (o.json) std::cout << continuum_summary_json(*L, r, out).dump(2) << "\n";
-  else std::cout << continuum_summary_text(*L, r, out);
+  gen.commit();
+  if (o.json) std::cout << continuum_summary_json(*L, r, out.string()).dump(2) << "\n";
+  else std::cout << continuum_summary_text(*L, r, out.string());
   return 0;
 }
 

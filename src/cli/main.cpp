@@ -1,5 +1,5 @@
 // segflow: thin command-line front end over segflow_core. Exit codes: 0 success, 2 bad usage or
-// input, 3 numerical failure.
+// input, 3 numerical failure or an output that could not be written (disk full).
 #include <iostream>
 
 #include "cli/command.hpp"
@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const NumericalError& e) {
     std::cerr << "segflow: numerical failure: " << e.what() << "\n";
+    return 3;
+  } catch (const OutputError& e) {
+    std::cerr << "segflow: output failure: " << e.what() << "\n";
     return 3;
   } catch (const std::exception& e) {
     std::cerr << "segflow: internal error: " << e.what() << "\n";

@@ -61,6 +61,7 @@ std::unique_ptr<LoadedCase> load_continuum_case(RawCase raw, const std::vector<O
   // Unknown names are reported by the schema, at the user's position, with the valid list.
   L.resolved = Case::resolve(raw, continuum_schema(L.geometry, L.closure_name, L.diffusion_name));
   const Case& c = L.resolved;
+  L.warnings = c.warnings();  // keys of a model replaced by --set, dropped
   L.mixture = mixture_from_case(c, L.warnings);
   L.closure_context.mixture = &L.mixture;
   L.closure_context.rheology = resolve_params(rheology_param_specs(), c.params_under("rheology"), "rheology");

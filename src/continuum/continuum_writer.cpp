@@ -4,6 +4,7 @@
 
 #include "continuum/field_writer.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/readable_json.hpp"
 
 namespace segflow {
 
@@ -173,7 +174,7 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
   if (reg.contains("Peclet") && reg["Peclet"].is_number())
     readable << (readable.tellp() > 0 ? ", " : "") << "Pe = " << reg["Peclet"].get<double>();
   if (readable.tellp() > 0) os << "  regime               " << readable.str() << "\n";
-  os << "  regime (all)         " << reg.dump() << "\n";
+  os << "  regime details:\n" << readable_json(reg, "    ");
   os << "  solver               " << r.stats.method << "\n                       " << r.stats.summary() << "\n";
   if (r.pseudo.steps > 0) os << "  pseudo-transient     " << r.pseudo.summary() << "\n";
   if (r.newton.attempted) os << "  newton               " << r.newton.summary() << "\n";

@@ -1,9 +1,12 @@
 #include "core/case.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <toml++/toml.h>
+
+#include "core/toml_depth.hpp"
 
 namespace segflow {
 
@@ -208,9 +211,11 @@ Override parse_override(const std::string& text) {
 RawCase RawCase::from_string(const std::string& text, const std::string& label) {
   RawCase rc;
   rc.file_ = label;
+  check_toml_nesting(text, label);  // before toml++, whose recursion a deep header overflows
   try {
     toml::table t = toml::parse(text, label);
     flatten(t, "", label, rc.entries_, rc.tables_, rc.table_pos);
+    for (const auto& [path, e] : rc.entries_) rc.from_file_[path] = true;
   } catch (const toml::parse_error& e) {
     throw InputError(pos_of(e.source(), label), "", "TOML syntax error: " + std::string(e.description()));
   }
@@ -231,6 +236,7 @@ void RawCase::apply(const std::vector<Override>& overrides) {
     KeyValue v = o.value;
     KeyType type = KeyType::String;
     try {
+      check_toml_nesting("v = " + o.value, "--set " + o.path);
       toml::table t = toml::parse("v = " + o.value);
       const toml::node& n = *t.get("v");
       if (auto d = n.as_floating_point()) { v = d->get(); type = KeyType::Real; }
@@ -240,8 +246,47 @@ void RawCase::apply(const std::vector<Override>& overrides) {
     } catch (const toml::parse_error&) {
       // Bare words such as `savage` are strings on the command line.
     }
+    if (!overridden_.count(o.path)) {
+      auto old = entries_.find(o.path);
+      overridden_[o.path] = old != entries_.end() && from_file_.count(o.path) ? value_str(old->second.value) : "";
+    }
+    from_file_.erase(o.path);
     entries_[o.path] = {v, type, where};
   }
+}
+
+std::vector<std::string> RawCase::drop_keys_of_replaced_models(const Schema& schema) {
+  std::vector<std::string> warnings;
+  for (const auto& [sel, file_value] : overridden_) {
+    const auto dot = sel.rfind('.');
+    if (dot == std::string::npos) continue;
+    const std::string leaf = sel.substr(dot + 1), table = sel.substr(0, dot);
+    const auto now = entries_.find(sel);
+    if ((leaf != "model" && leaf != "kind") || now == entries_.end() || value_str(now->second.value) == file_value)
+      continue;
+    std::string dropped;
+    for (auto it = entries_.begin(); it != entries_.end();) {
+      const bool under = it->first.compare(0, table.size() + 1, table + ".") == 0;
+      if (under && from_file_.count(it->first) && !schema.find(it->first)) {
+        dropped += (dropped.empty() ? "" : ", ") + it->first + " (" + it->second.where.str() + ")";
+        it = entries_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    const auto known = schema.tables();
+    std::erase_if(tables_, [&](const std::string& t) {
+      const bool under = t.compare(0, table.size() + 1, table + ".") == 0;
+      const bool gone = under && std::find(known.begin(), known.end(), t) == known.end() && !schema.find(t);
+      if (gone) dropped += (dropped.empty() ? "[" : ", [") + t + "] (" + table_pos[t].str() + ")";
+      return gone;
+    });
+    if (!dropped.empty())
+      warnings.push_back("--set " + sel + "=" + value_str(now->second.value) + " replaces the file's " +
+                         (file_value.empty() ? "default" : file_value) + "; dropped the keys the new choice does not take: " +
+                         dropped);
+  }
+  return warnings;
 }
 
 std::optional<std::string> RawCase::peek_string(const std::string& path) const {
@@ -251,8 +296,9 @@ std::optional<std::string> RawCase::peek_string(const std::string& path) const {
   return std::nullopt;
 }
 
-Case Case::resolve(const RawCase& raw, const Schema& schema) {
+Case Case::resolve(RawCase raw, const Schema& schema) {
   Case c;
+  c.warnings_ = raw.drop_keys_of_replaced_models(schema);
   c.file_ = raw.file();
   c.schema_ = schema;
   const auto known_tables = schema.tables();

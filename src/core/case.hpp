@@ -84,16 +84,26 @@ class RawCase {
   const std::vector<std::string>& tables_seen() const { return tables_; }
   std::map<std::string, SourcePos> table_pos;
 
+  // A `--set T.model=X` (or `T.kind`) that changed the file's choice: the keys the file gives for
+  // its own model under T are not the new model's. For each such selector, the file's keys under
+  // T that `schema` does not know are dropped; returns one warning per selector naming them.
+  std::vector<std::string> drop_keys_of_replaced_models(const Schema& schema);
+
  private:
   std::string file_;
   std::map<std::string, Entry> entries_;
   std::vector<std::string> tables_;
+  std::map<std::string, std::string> overridden_;  // --set path -> the file's value ("" if none)
+  std::map<std::string, bool> from_file_;          // entry path -> came from the file
 };
 
 class Case {
  public:
   // Validates every raw entry against the schema: unknown keys, types, ranges, allowed values.
-  static Case resolve(const RawCase& raw, const Schema& schema);
+  // Keys of a model replaced by --set are dropped first (RawCase::drop_keys_of_replaced_models);
+  // the warnings say which.
+  static Case resolve(RawCase raw, const Schema& schema);
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   double real(const std::string& path) const;
   long integer(const std::string& path) const;
@@ -120,6 +130,7 @@ class Case {
   std::string file_;
   Schema schema_;
   std::map<std::string, Value> values_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace segflow

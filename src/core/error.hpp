@@ -30,4 +30,11 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An output could not be written during a run (disk full, quota, a destination removed under
+// the run): exit status 3, like a numerical failure. Nothing partial is left under a final name.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace segflow

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/hdf5_file.hpp"
 
 namespace segflow::dem {
 namespace {
@@ -140,10 +141,10 @@ SceneState read_scene(hid_t f) {
 void write_checkpoint(const Engine& engine, const std::string& path, const SceneState& scene) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
   const Engine::State s = engine.save_state();
-  const std::string tmp = path + ".tmp";
   {
-    H5File f{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)};
-    if (f.id < 0) throw NumericalError("cannot create checkpoint file " + tmp);
+    // Built in memory and written atomically (io/hdf5_file.hpp): a full disk leaves no file.
+    H5File f{static_cast<hid_t>(hdf5_create_in_memory(path + ".checkpoint"))};
+    if (f.id < 0) throw OutputError("cannot create checkpoint '" + path + "' in memory");
     write_attr(f.id, "format", kFormat);
     write_attr(f.id, "time", s.time);
     write_attr(f.id, "dt", s.dt);
@@ -170,9 +171,10 @@ void write_checkpoint(const Engine& engine, const std::string& path, const Scene
     write_u32(f.id, "wall_flags", fl.data(), fl.size());
     if (!s.wall_force.empty()) write_doubles(f.id, "wall_force", &s.wall_force[0].x, s.wall_force.size(), 3);
     write_scene(f.id, scene);
+    const hid_t id = f.id;
+    f.id = -1;
+    hdf5_commit_image(id, path);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw NumericalError("cannot rename " + tmp + " to " + path);
 }
 
 SceneState read_checkpoint(Engine& engine, const std::string& path) {

@@ -8,6 +8,9 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+
 namespace segflow {
 
 Rgb colour_map(double c) {
@@ -90,11 +93,11 @@ void Canvas::colour_bar(double x, double y, double w, double h, const std::strin
 }
 
 void Canvas::save(const std::string& path) const {
-  const std::string tmp = path + ".tmp-" + std::to_string(getpid()) + ".png";
   cairo_surface_flush(impl_->surface);
-  if (cairo_surface_write_to_png(impl_->surface, tmp.c_str()) != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error("cannot write PNG '" + path + "'");
-  std::filesystem::rename(tmp, path);
+  write_atomically(path, [&](const std::string& tmp) {
+    if (cairo_surface_write_to_png(impl_->surface, tmp.c_str()) != CAIRO_STATUS_SUCCESS)
+      throw OutputError("cannot write PNG '" + path + "' (disk full or directory not writable?)");
+  });
 }
 
 namespace {

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "io/atomic_file.hpp"
+
 namespace segflow {
 
 namespace {
@@ -60,14 +62,7 @@ void write_xdmf(const std::string& xdmf_path, const std::string& h5_file, const 
     os << "      </Grid>\n";
   }
   os << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-  const std::string tmp = xdmf_path + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    f << os.str();
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, xdmf_path);
+  write_text_atomically(xdmf_path, os.str());
 }
 
 }  // namespace segflow

@@ -36,7 +36,7 @@ struct CvodeDeleter { void operator()(void* m) const { CVodeFree(&m); } };
 using CvodePtr = std::unique_ptr<void, CvodeDeleter>;
 
 void check(int flag, const char* what) {
-  if (flag < 0) throw NumericalError(std::string(what) + " failed: " + CVodeGetReturnFlagName(flag));
+  if (flag < 0) throw NumericalError(std::string(what) + " failed: " + sundials::flag_name(CVodeGetReturnFlagName(flag)));
 }
 
 }  // namespace
@@ -160,7 +160,7 @@ double CvodeIntegrator::step(double t_stop) {
   }
   if (flag < 0) {
     std::ostringstream os;
-    os << "CVODE failed at t = " << t_reached << " s with flag " << CVodeGetReturnFlagName(flag)
+    os << "CVODE failed at t = " << t_reached << " s with flag " << sundials::flag_name(CVodeGetReturnFlagName(flag))
        << (m.last_cvode_message.empty() ? "" : " (" + m.last_cvode_message + ")") << "; " << stats().summary();
     throw NumericalError(os.str());
   }

@@ -36,7 +36,7 @@ struct KinsolDeleter { void operator()(void* m) const { KINFree(&m); } };
 using KinsolPtr = std::unique_ptr<void, KinsolDeleter>;
 
 void check(int flag, const char* what) {
-  if (flag < 0) throw NumericalError(std::string(what) + " failed: " + KINGetReturnFlagName(flag));
+  if (flag < 0) throw NumericalError(std::string(what) + " failed: " + sundials::flag_name(KINGetReturnFlagName(flag)));
 }
 
 struct Problem {
@@ -187,7 +187,7 @@ SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights,
   KINGetFuncNorm(km, &s.residual_norm);
   s.residual_evals_jacobian = p.jac_rhs;
   s.converged = flag == KIN_SUCCESS || flag == KIN_INITIAL_GUESS_OK;
-  s.message = KINGetReturnFlagName(flag);
+  s.message = sundials::flag_name(KINGetReturnFlagName(flag));
   if (!s.converged && !p.last_message.empty()) s.message += ": " + p.last_message;
   if (s.converged) {
     // Verify in the max norm ourselves: KIN_STEP_LT_STPTOL is not success, but be explicit anyway.

@@ -1,6 +1,8 @@
 // RAII handles for the SUNDIALS objects that the CVODE and KINSOL wrappers own.
 #pragma once
+#include <cstdlib>
 #include <memory>
+#include <string>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
@@ -21,6 +23,13 @@ using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDel
 using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
 using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
 using SolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter>;
+
+// The *GetReturnFlagName functions return a string the caller must free (24 B leaked per call).
+inline std::string flag_name(char* malloced) {
+  std::string s = malloced ? malloced : "?";
+  std::free(malloced);
+  return s;
+}
 
 // KLU on the sparse matrix A (checked here too), with the AMD ordering, not SUNDIALS' default
 // COLAMD: on the tumbler's pattern (the bed couples mirror cells across the layer) AMD leaves

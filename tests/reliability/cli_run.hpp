@@ -1,0 +1,60 @@
+// Runs the segflow executable from a test: exit status (or the signal that killed it) and output.
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+namespace segflow::test {
+
+struct CliResult {
+  int status = -1;  // exit status; -1 when killed by a signal
+  int signal = 0;   // the signal, when killed
+  std::string output;  // stdout + stderr
+};
+
+// `prefix` runs before the binary in the same shell (ulimit, trap); `args` follow it.
+inline CliResult run_segflow(const std::string& args, const std::filesystem::path& cwd, const std::string& prefix = "") {
+  const std::string cmd = "cd '" + cwd.string() + "' && " + prefix + " exec '" SEGFLOW_BINARY "' " + args + " 2>&1";
+  CliResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int st = pclose(p);
+  if (WIFEXITED(st)) r.status = WEXITSTATUS(st);
+  if (WIFSIGNALED(st)) r.signal = WTERMSIG(st);  // `exec` makes segflow the shell itself
+  return r;
+}
+
+// A fresh directory per test, removed afterwards.
+class TempDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("segflow_rel_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::permissions(dir_, std::filesystem::perms::owner_all, std::filesystem::perm_options::add, ec);
+    std::filesystem::remove_all(dir_, ec);
+  }
+  std::vector<std::string> files() const {  // names in dir_, recursively, sorted
+    std::vector<std::string> out;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir_))
+      out.push_back(std::filesystem::relative(e.path(), dir_).string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  std::filesystem::path dir_;
+};
+
+}  // namespace segflow::test

@@ -1,0 +1,44 @@
+// Issue 17.8: every Newton solve leaked the string KINGetReturnFlagName returns (24 B). The
+// sanitizer build (.ci/sanitize) catches any leak; this test catches this one in the plain build
+// too, by the heap in use across repeated steady solves.
+#include <malloc.h>
+
+#include <gtest/gtest.h>
+
+#include "../shear_cell_fixture.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SEGFLOW_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SEGFLOW_UNDER_ASAN 1
+#endif
+#endif
+
+namespace segflow {
+namespace {
+
+double steady_once() {
+  auto L = fixture::shear_case(1e-3, 1e-6, 40);
+  const ContinuumResult r = run_continuum(*L->problem, L->numerics);
+  EXPECT_TRUE(r.newton.converged) << r.newton.message;
+  return r.IS_steady;
+}
+
+TEST(SolverLeaks, RepeatedNewtonSolvesDoNotGrowTheHeap) {
+#ifdef SEGFLOW_UNDER_ASAN
+  GTEST_SKIP() << "under AddressSanitizer, LeakSanitizer checks every allocation instead";
+#endif
+  // Allocator caches and containers settle within ~100 solves (measured: the heap in use then
+  // stays flat to the byte over 2000 more), so warm up first, then count.
+  for (int i = 0; i < 150; ++i) steady_once();
+  const std::size_t before = mallinfo2().uordblks;
+  constexpr int kSolves = 600;
+  for (int i = 0; i < kSolves; ++i) steady_once();
+  const long grown = static_cast<long>(mallinfo2().uordblks) - static_cast<long>(before);
+  // One leaked flag name per solve is >= 24 B: 14 kB over 600 solves.
+  EXPECT_LT(grown, 24L * kSolves / 4) << "heap grew by " << grown << " B over " << kSolves << " steady solves";
+}
+
+}  // namespace
+}  // namespace segflow
