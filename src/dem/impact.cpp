@@ -59,6 +59,8 @@ ImpactResult run_impact(const ImpactSetup& s) {
   cfg.gravity = {};
   cfg.normal_law = s.normal_law;
   cfg.tangential_law = s.tangential_law;
+  cfg.normal_params = s.normal_params;
+  cfg.tangential_params = s.tangential_params;
   cfg.v_char = V;
   Engine eng(dom, {s.material, wallmat}, cfg);
 

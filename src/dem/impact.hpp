@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/params.hpp"
 #include "dem/contact_law.hpp"
 
 namespace segflow::dem {
@@ -19,6 +20,7 @@ struct ImpactSetup {
   double dt = 0.0;                // s; 0 = the engine's recommended step
   std::string normal_law = "thornton";
   std::string tangential_law = "walton_braun";
+  ParamValues normal_params, tangential_params;  // the laws' parameters (e.g. hertz_damped restitution)
 };
 
 struct ImpactResult {
