@@ -16,7 +16,7 @@ void add_material_keys(Schema& s, const std::string& t) {
 }
 }  // namespace
 
-Schema dem_schema(const std::string& scene, const std::string& bridge_law) {
+Schema dem_schema(const std::string& scene, const std::string& bridge_law, const std::string& normal_law) {
   Schema s;
   s.add_table_doc("case", "what this case is");
   s.add(string_key("case.title", std::string(""), {}, "title shown in the output"));
@@ -32,12 +32,20 @@ Schema dem_schema(const std::string& scene, const std::string& bridge_law) {
   s.add(string_key("dem.bridge_law", std::string("none"), bridges, "liquid-bridge law (none: dry)"));
   s.add(real_key("dem.dt", "s", 0.0, 0.0, 1.0,
                  "time step (0: min(0.2 t_Rayleigh, t_Hertz/50); larger values warn)"));
+  s.add(real_key("dem.skin", "m", 0.0, 0.0, 1.0,
+                 "Verlet skin: pairs closer than r_i + r_j + skin are listed; the list is rebuilt when a particle "
+                 "has moved skin/2 (0: 0.2 r_min)"));
   if (BridgeLawRegistry::instance().contains(bridge_law))
     s.add_params("bridge", BridgeLawRegistry::instance().get(bridge_law).params);
+  if (NormalLawRegistry::instance().contains(normal_law) && !NormalLawRegistry::instance().get(normal_law).params.empty()) {
+    s.add_table_doc("contact", "parameters of the normal contact law dem.normal_law");
+    s.add_params("contact", NormalLawRegistry::instance().get(normal_law).params);
+  }
   s.add_table_doc("material", "particle material");
   add_material_keys(s, "material");
   s.add_table_doc("particle", "particle size");
-  s.add(real_key("particle.d", "m", 0.01, 0.0, 10.0, "particle diameter", true));
+  // 1 um: below it surface forces (not modelled) dominate, and the contact time step underflows.
+  s.add(real_key("particle.d", "m", 0.01, 1e-6, 10.0, "particle diameter"));
   auto it = SceneRegistry::instance().entries().find(scene);
   if (it != SceneRegistry::instance().entries().end()) it->second.declare(s);
   return s;
@@ -46,9 +54,12 @@ Schema dem_schema(const std::string& scene, const std::string& bridge_law) {
 Case load_dem_case(const RawCase& raw) {
   const std::string scene = raw.peek_string("scene.kind").value_or("");
   const std::string bridge = raw.peek_string("dem.bridge_law").value_or("none");
-  Case c = Case::resolve(raw, dem_schema(scene, bridge));
+  const std::string normal = raw.peek_string("dem.normal_law").value_or("thornton");
+  Case c = Case::resolve(raw, dem_schema(scene, bridge, normal));
   if (c.boolean("material.wet") && c.str("dem.bridge_law") == "none")
     c.fail("material.wet", "wet particles need a liquid-bridge law: set dem.bridge_law (e.g. \"mikami\")");
+  const Scene& sc = SceneRegistry::instance().get(c.str("scene.kind"));
+  if (sc.validate) sc.validate(c);
   return c;
 }
 
@@ -68,10 +79,12 @@ Material material_from(const Case& c, const std::string& t) {
 EngineConfig engine_config_from(const Case& c) {
   EngineConfig cfg;
   cfg.dt = c.real("dem.dt");
+  cfg.skin = c.real("dem.skin");
   cfg.normal_law = c.str("dem.normal_law");
   cfg.tangential_law = c.str("dem.tangential_law");
   cfg.bridge_law = c.str("dem.bridge_law") == "none" ? "" : c.str("dem.bridge_law");
   if (!cfg.bridge_law.empty()) cfg.bridge_params = c.params_under("bridge");
+  if (!NormalLawRegistry::instance().get(cfg.normal_law).params.empty()) cfg.normal_params = c.params_under("contact");
   return cfg;
 }
 

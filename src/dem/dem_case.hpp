@@ -10,7 +10,8 @@
 
 namespace segflow::dem {
 
-Schema dem_schema(const std::string& scene, const std::string& bridge_law);
+// The parameters of the chosen normal law (e.g. hertz_damped's restitution) form the table [contact].
+Schema dem_schema(const std::string& scene, const std::string& bridge_law, const std::string& normal_law = "thornton");
 Case load_dem_case(const RawCase& raw);
 
 // [material] -> Material ("material" table, or another table with the same keys).

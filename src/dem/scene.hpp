@@ -31,6 +31,9 @@ struct Scene {
   std::function<void(Schema&)> declare;  // scene-specific keys
   std::function<nlohmann::json(const Case&, const SceneContext&, Hdf5File&)> run;
   bool runs_in_time = false;  // honours SceneContext::restart_from / checkpoint_to
+  // Checks that need more than one key's range (e.g. a periodic length against the particle
+  // sizes), run when the case is loaded, so that `segflow check` refuses what `run` would.
+  std::function<void(const Case&)> validate;
 };
 
 using SceneRegistry = NamedRegistry<Scene>;

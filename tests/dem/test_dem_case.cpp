@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <chrono>
 #include <filesystem>
 
 #include "dem/dem_case.hpp"
@@ -57,4 +58,44 @@ TEST(DemCase, BadInputNamesPositionKeyAndRange) {
   }
   EXPECT_THROW(run_case("[scene]\nkind = \"impact\"\n[material]\nwet = true\n", false), InputError);
   EXPECT_THROW(run_case("[scene]\nkind = \"nope\"\n", false), InputError);
+}
+
+// Issue 17 item 4: values that used to pass validation and fail inside the run without a file
+// position are refused when the case is loaded (what `segflow check` does), naming key and line.
+TEST(DemCase, DegenerateSizesAndUndersizedPeriodicBoxesAreRefusedAtValidation) {
+  auto load = [](const std::vector<std::string>& sets) {
+    RawCase raw = RawCase::from_file(std::string(SEGFLOW_SOURCE_CASES_DIR) + "/shear_cell_dem.toml");
+    std::vector<Override> ov;
+    for (const auto& s : sets) ov.push_back(parse_override(s));
+    raw.apply(ov);
+    return dem::load_dem_case(raw);
+  };
+  auto message = [&](const std::vector<std::string>& sets) -> std::string {
+    try {
+      load(sets);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string tiny = message({"particle.d=5e-324"});
+  EXPECT_NE(tiny.find("particle.d"), std::string::npos) << tiny;
+  const std::string box = message({"intruder.d_ratio=4", "shear.length_x=20", "shear.length_z=3"});
+  EXPECT_NE(box.find("shear.length_z"), std::string::npos) << box;
+  EXPECT_NE(box.find("<command line>"), std::string::npos) << box;  // where the value was set
+  EXPECT_NO_THROW(load({}));
+}
+
+// Issue 17 item 3: a tiny shear_box.compress_speed used to run into a 10^7-step guard; it is
+// refused before the compression starts (exit 2 from the CLI), with the speed that would do.
+TEST(DemCase, ShearBoxCompressionTooSlowIsRefusedQuickly) {
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    run_case(std::string(SEGFLOW_SOURCE_CASES_DIR) + "/shear_box_bench_dem.toml", true,
+             {parse_override("shear_box.compress_speed=1e-9"), parse_override("shear_box.n=6")});
+    ADD_FAILURE() << "not refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("shear_box.compress_speed"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
 }

@@ -47,7 +47,7 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   const Material m = material_from(c);
   EngineConfig cfg = engine_config_from(c);
   cfg.gravity = {};
-  cfg.skin = c.real("shear_box.skin");
+  if (c.real("shear_box.skin") > 0.0) cfg.skin = c.real("shear_box.skin");  // the older key, kept
   cfg.v_char = std::max(c.real("shear_box.wall_speed"), c.real("shear_box.initial_speed"));
   const int n = static_cast<int>(c.integer("shear_box.n"));
   const double d = c.real("particle.d"), phi = c.real("shear_box.phi");
@@ -98,7 +98,17 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   if (!ctx.restart_from.empty()) {
     read_checkpoint(eng, ctx.restart_from);  // continues where that run stopped: no preparation
   } else {
-    eng.motion_group(gtop).velocity = {top.velocity.x, 0, -c.real("shear_box.compress_speed")};
+    // Refuse a compression that would take longer than the timed run could ever matter for.
+    const double v_c = c.real("shear_box.compress_speed");
+    const double dz = std::max(0.0, eng.positions()[first_top].z - z_top);
+    const double n_prep = dz / v_c / eng.dt();
+    constexpr double kMaxPrep = 2.0e6;
+    if (n_prep > kMaxPrep)
+      c.fail("shear_box.compress_speed", "compressing " + std::to_string(dz) + " m at this speed takes " +
+                                             std::to_string(static_cast<long>(n_prep)) + " steps (limit " +
+                                             std::to_string(static_cast<long>(kMaxPrep)) + "): use at least " +
+                                             std::to_string(dz / kMaxPrep / eng.dt()) + " m/s");
+    eng.motion_group(gtop).velocity = {top.velocity.x, 0, -v_c};
   }
   while (ctx.restart_from.empty() && eng.positions()[first_top].z > z_top) {
     eng.step();

@@ -134,6 +134,15 @@ void check_spec(const Case& c, const Spec& s) {
   if (s.fin_h >= 0.5 * s.depth) c.fail("shear.fin_height", "fins must stay below half the bed depth");
   if (c.real("shear.length_x") < 2.0 * (1 + s.p) * std::max(1.0, s.r_ratio) + 0.5)
     c.fail("shear.length_x", "too short for the periodic minimum image with these particle sizes");
+  // The engine's minimum image needs each periodic length >= 2 (2 r_max + skin).
+  const double r_max = 0.5 * std::max(s.d * (1 + s.p), s.r_ratio * s.d);
+  const double r_min = 0.5 * std::min(s.d, s.r_ratio * s.d);  // an upper bound (the walls have d)
+  const double skin = c.real("dem.skin") > 0 ? c.real("dem.skin") : 0.2 * r_min;
+  const double need = 2.0 * (2.0 * r_max + skin);
+  for (const char* k : {"shear.length_x", "shear.length_z"})
+    if (c.real(k) * s.d < need)
+      c.fail(k, "the periodic length must be at least twice the interaction range 2 r_max + skin, here " +
+                    std::to_string(need / s.d) + " d");
 }
 
 Spec read_spec(const Case& c) {
@@ -917,7 +926,7 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
 const SceneRegistry::Registration reg({"shear_cell",
                                         "plane shear cell: CP/CV, rough finned walls, modified or full gravity, "
                                         "intruders; phi, z, T, mu_eff, I, segregation velocity",
-                                        declare, run, true});
+                                        declare, run, true, [](const Case& c) { read_spec(c); }});
 
 }  // namespace
 }  // namespace segflow::dem::scenes

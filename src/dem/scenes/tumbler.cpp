@@ -622,7 +622,8 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
 const SceneRegistry::Registration reg({"tumbler",
                                         "rotating drum (rolling regime): particle wall, optional baffle; IS on the "
                                         "continuum boxes, dynamic angle, flowing layer",
-                                        declare, run, true});
+                                        declare, run, true,
+                                        [](const Case& c) { fill_sites(c, read_spec(c)); }});
 
 }  // namespace
 }  // namespace segflow::dem::scenes
