@@ -7,7 +7,7 @@ target_compile_definitions(segflow_tests PRIVATE SEGFLOW_BINARY="$<TARGET_FILE:s
                            SEGFLOW_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(segflow_tests segflow)
 gtest_discover_tests(segflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
-foreach(sub closures dem dem_scenes continuum fit reliability)
+foreach(sub closures dem dem_scenes continuum fit reliability rank)
   file(GLOB _sub_sources ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/*.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt AND _sub_sources)
     add_subdirectory(${sub})

@@ -131,12 +131,13 @@ int run_dem() {
   h5.commit();
   j["output"] = out;
   j["scene"] = scene.name;
+  j["case_resolved_toml"] = c.to_toml();  // the run's conditions, for `segflow rank`
   if (opt.json) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "segflow dem: " << scene.name << " (" << path << ") -> " << out << "\n";
     for (const auto& [k, v] : j.items())
-      if (k != "units" && k != "warnings" && k != "output" && k != "scene")
+      if (k != "units" && k != "warnings" && k != "output" && k != "scene" && k != "case_resolved_toml")
         std::cout << "  " << k << " = " << v.dump()
                   << (j["units"].contains(k) ? " " + j["units"][k].get<std::string>() : "") << "\n";
   }

@@ -81,6 +81,7 @@ nlohmann::json continuum_summary_json(const LoadedCase& L, const ContinuumResult
   j["diffusion"] = L.diffusion_name;
   j["regime"] = L.problem->regime();
   j["version"] = SEGFLOW_VERSION;
+  j["case_resolved_toml"] = L.resolved.to_toml();  // the run's conditions, for `segflow rank`
   j["output"] = out_path;
   return j;
 }

@@ -1,0 +1,120 @@
+// `segflow rank` through the built binary: a user CSV plus the stored DEM reference in, the
+// ranking CSV, points CSV (read back), JSON and PNG out; bad input exits 2 and writes nothing.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "models/rank_table.hpp"
+
+namespace segflow {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string out;
+};
+
+CliRun run_cli(const std::string& args) {
+  const std::string cmd = std::string(SEGFLOW_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = pclose(p);
+  return {WEXITSTATUS(st), out};
+}
+
+class RankCli : public ::testing::Test {
+ protected:
+  fs::path dir;
+  void SetUp() override {
+    dir = fs::temp_directory_path() / ("segflow_rank_" + std::to_string(::getpid()) + "_" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  }
+  std::string slurp(const std::string& name) {
+    std::ifstream f(dir / name, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  }
+};
+
+const std::string kTable =
+    "label,IS,drum_diameter_m,rpm,fill,rho1_kg_m3,rho2_kg_m3,d1_m,d2_m,theta_deg,theta_s_deg\n"
+    "a,0.40,0.15,4,0.5,2500,7900,0.003,0.003,28,24\n"
+    "b,0.33,0.15,8,0.5,2500,7900,0.003,0.003,28,24\n"
+    "c,0.36,0.15,12,0.5,2500,7900,0.003,0.003,28,24\n"
+    "d,0.20,0.15,16,0.5,2500,3900,0.003,0.003,28,24\n";
+
+TEST_F(RankCli, WritesRankingPointsJsonAndPngFromCsvAndDemReference) {
+  const std::string csv = write("exp.csv", kTable);
+  const std::string dem = std::string(SEGFLOW_SOURCE_DIR) + "/validation/tumbler_dem/dem_reference.json";
+  const std::string out = (dir / "r").string();
+  const CliRun r = run_cli("rank " + csv + " " + dem + " --out " + out + " --bootstrap 500");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("the DEM drum has no baffle"), std::string::npos) << r.out;
+  // PNG signature.
+  const std::string png = slurp("r.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // Ranking CSV: header and one row per registered closure, ranked ones first with rank 1 on top.
+  const std::string ranking = slurp("r.csv");
+  EXPECT_EQ(ranking.substr(0, ranking.find('\n')),
+            "rank,closure,n,r_s,abs_r_s,se_bootstrap,p_value,p_exact,p_first,r_s_printed_form,r_s_mid_layer,note");
+  EXPECT_EQ(ranking.substr(ranking.find('\n') + 1, 2), "1,");
+  // Points CSV reads back as input: 5 points, the DEM one converted from its case and summary.
+  const auto pts = read_rank_table((dir / "r_points.csv").string());
+  ASSERT_EQ(pts.size(), 5u);
+  const RankPoint& p = pts[4];
+  EXPECT_DOUBLE_EQ(p.drum_diameter, 2.0 * 14.0 * 0.003);  // tumbler.radius = 14 d
+  EXPECT_DOUBLE_EQ(p.rpm, 16.0);
+  EXPECT_DOUBLE_EQ(p.rho2, 7900.0);
+  EXPECT_NEAR(p.IS, 0.3748131037506123, 1e-15);
+  EXPECT_NEAR(p.IS_se, 0.0008477147720589454, 1e-15);
+  EXPECT_NEAR(p.shear_rate, 12.726439518465211, 1e-12);
+  EXPECT_NEAR(p.theta_deg, 26.472000061433707, 1e-12);
+  // JSON: the same ranking, every point with its f/f_crit per closure.
+  const auto j = nlohmann::json::parse(slurp("r.json"));
+  EXPECT_EQ(j["points"].size(), 5u);
+  EXPECT_TRUE(j["points"][0]["f_over_f_crit"].contains("drag"));
+  EXPECT_EQ(j["closures"][0]["rank"], 1);
+}
+
+TEST_F(RankCli, BadInputExits2NamingFileLineAndWritesNothing) {
+  std::string bad = kTable;
+  bad.replace(bad.find("0.33,0.15,8"), 11, "0.33,0.15,-8");
+  const std::string csv = write("bad.csv", bad);
+  const CliRun r = run_cli("rank " + csv + " --out " + (dir / "r").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(csv + ":3:13: 'rpm': value -8 is not allowed; expected 0 < rpm < 1e4"), std::string::npos) << r.out;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);  // only bad.csv
+  // A sweep CSV without its case; a JSON that is no segflow output; too few points.
+  const std::string sweep = write("s.csv", "flow.rpm,Froude,Peclet,ok,IS_steady\n6,0.001,10,1,0.3\n");
+  EXPECT_EQ(run_cli("rank " + sweep + " --out " + (dir / "r").string()).status, 2);
+  const CliRun j = run_cli("rank " + write("x.json", "{\"a\": 1}") + " --out " + (dir / "r").string());
+  EXPECT_EQ(j.status, 2);
+  EXPECT_NE(j.out.find("x.json: neither a `segflow --json` continuum summary"), std::string::npos) << j.out;
+  const CliRun few = run_cli("rank " + write("few.csv", kTable.substr(0, kTable.find("c,0.36"))) + " --out " +
+                             (dir / "r").string());
+  EXPECT_EQ(few.status, 2);
+  EXPECT_NE(few.out.find("2 measured point(s); a Spearman ranking needs at least 3"), std::string::npos) << few.out;
+  EXPECT_FALSE(fs::exists(dir / "r.csv"));
+  EXPECT_FALSE(fs::exists(dir / "r.png"));
+}
+
+}  // namespace
+}  // namespace segflow
