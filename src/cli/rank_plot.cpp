@@ -52,7 +52,7 @@ void draw_panel(Canvas& cv, const Panel& p, const ClosureRank& c, const std::vec
     cv.text(p.x - 34, py(v) + 3, num(v, "%.2f"), 9);
   }
   cv.text(p.x + p.w - 50, p.y + p.h + 28, "f/f_crit", 10);
-  cv.text(p.x - 34, p.y - 6 + 14, "IS", 10);
+  cv.text(p.x - 30, p.y - 6, "IS", 10);
   for (std::size_t i = 0; i < IS.size(); ++i)
     if (std::isfinite(c.general[i]) && c.general[i] > 0.0)
       cv.circle(px(c.general[i]), py(IS[i]), 3, kPalette[group[i] % 6], 1.5);
