@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <toml++/toml.h>
 
 #include "continuum/continuum_case.hpp"
 #include "continuum/tumbler_settings.hpp"
@@ -33,16 +34,30 @@ std::vector<Override> overrides_of(const std::vector<std::string>& sets) {
   return out;
 }
 
+// The resolved case a summary embeds. It is read directly, not re-validated: the run validated it,
+// and a fully resolved case states defaults that the schema only accepts when omitted.
+toml::table embedded_case(const nlohmann::json& j, const std::string& file) {
+  if (!j["case_resolved_toml"].is_string()) throw InputError(file + ": key 'case_resolved_toml' is not a string");
+  try {
+    return toml::parse(j["case_resolved_toml"].get<std::string>(), file + " (case_resolved_toml)");
+  } catch (const toml::parse_error& e) {
+    throw InputError(file + ": 'case_resolved_toml' is not valid TOML: " + std::string(e.description()));
+  }
+}
+
+Lookup toml_lookup(const toml::table& t) {
+  return [&t](const std::string& k) -> std::optional<double> { return t.at_path(k).value<double>(); };
+}
+
 double need(const nlohmann::json& j, const std::string& key, const std::string& file, const std::string& what) {
   const nlohmann::json* v = &j;
   std::string part;
   std::istringstream ks(key);
   while (std::getline(ks, part, '.')) {
-    if (!v->is_object() || !v->contains(part) || !(*v)[part].is_number()) {
-      throw InputError(file + ": key '" + key + "' missing or not a number; expected " + what);
-    }
+    if (!v->is_object() || !v->contains(part)) break;
     v = &(*v)[part];
   }
+  if (!ks.eof() || !v->is_number()) throw InputError(file + ": key '" + key + "' missing or not a number; expected " + what);
   return v->get<double>();
 }
 
@@ -89,14 +104,16 @@ std::vector<RankPoint> from_dem_json(const nlohmann::json& j, const std::string&
     baffle = dc.contains("tumbler") && dc["tumbler"].value("baffle", false);
     p = dem_point(j["dem_summary"], "dem_summary.", key, baffle, file);
     if (j.contains("steady") && j["steady"].contains("IS_se")) p.IS_se = j["steady"]["IS_se"].get<double>();
+  } else if (j.contains("case_resolved_toml")) {
+    const toml::table t = embedded_case(j, file);
+    baffle = t.at_path("tumbler.baffle").value<bool>().value_or(false);
+    p = dem_point(j, "", toml_lookup(t), baffle, file);
   } else {
-    RawCase raw = j.contains("case_resolved_toml")
-                      ? RawCase::from_string(j["case_resolved_toml"].get<std::string>(), file + " (case_resolved_toml)")
-                      : o.case_name.empty()
-                            ? throw InputError(file + ": a `segflow dem` summary without 'case_resolved_toml'; give the "
-                                                      "DEM case it ran with: --case NAME|PATH [--set ...]")
-                            : RawCase::from_file(resolve_case_path(o.case_name));
-    if (!j.contains("case_resolved_toml")) raw.apply(overrides_of(o.sets));
+    if (o.case_name.empty())
+      throw InputError(file + ": a `segflow dem` summary without 'case_resolved_toml'; give the DEM case it ran with: "
+                              "--case NAME|PATH [--set ...]");
+    RawCase raw = RawCase::from_file(resolve_case_path(o.case_name));
+    raw.apply(overrides_of(o.sets));
     const Case c = dem::load_dem_case(raw);
     Lookup key = [&](const std::string& k) -> std::optional<double> {
       return c.has(k) ? std::optional<double>(c.real(k)) : std::nullopt;
@@ -138,17 +155,63 @@ RankPoint continuum_point(const LoadedCase& L, double IS, const std::string& sou
   return p;
 }
 
+Species species_from(const toml::table& t, const std::string& name, const std::string& file) {
+  Species s;
+  const auto d = t.at_path(name + ".d").value<double>(), rho = t.at_path(name + ".rho").value<double>();
+  if (!d || !rho) throw InputError(file + ": case_resolved_toml lacks " + name + ".d or " + name + ".rho");
+  s.name = name;
+  s.d = *d;
+  s.rho = *rho;
+  s.shape = t.at_path(name + ".shape").value<std::string>().value_or("sphere");
+  s.length = t.at_path(name + ".length").value<double>().value_or(0.0);
+  s.shape_method = t.at_path(name + ".shape_method").value<std::string>().value_or("2d-flowing");
+  s.d_eff = effective_diameter(s);
+  return s;
+}
+
+// A `segflow --json` tumbler summary with its embedded case; the shear rate and the run's own
+// mid-layer f/f_crit come from its regime.
+RankPoint continuum_point_embedded(const nlohmann::json& j, const std::string& file) {
+  const toml::table t = embedded_case(j, file);
+  const std::string kind = t.at_path("geometry.kind").value<std::string>().value_or("");
+  if (kind != "tumbler")
+    throw InputError(file + ": geometry '" + kind + "'; segflow rank needs tumbler runs (geometry.kind = \"tumbler\")");
+  auto num = [&](const std::string& k) {
+    const auto v = t.at_path(k).value<double>();
+    if (!v) throw InputError(file + ": case_resolved_toml lacks '" + k + "'; expected a number");
+    return *v;
+  };
+  const Species s1 = species_from(t, "species1", file), s2 = species_from(t, "species2", file);
+  RankPoint p;
+  p.source = file;
+  p.IS = j["IS_steady"].get<double>();
+  p.drum_diameter = num("geometry.diameter");
+  p.rpm = num("flow.rpm");
+  p.fill = num("geometry.fill");
+  p.rho1 = s1.rho;
+  p.rho2 = s2.rho;
+  p.d1 = s1.d_eff;
+  p.d2 = s2.d_eff;
+  p.c1 = num("mixture.c0");
+  p.theta_deg = num("flow.dynamic_angle");
+  p.theta_s_deg = num("flow.static_angle");
+  p.packing = num("flow.packing_fraction");
+  p.shear_rate = need(j, "regime.shear_rate_mid_1_per_s", file, "the shear rate of a tumbler run's regime");
+  if (j["regime"].contains("f_over_f_crit")) p.run_f_ratio = j["regime"]["f_over_f_crit"].get<double>();
+  p.run_closure = j.value("closure", "");
+  p.label = "continuum " + p.run_closure + " " + format_number(p.rpm) + " rpm rho " + format_number(p.rho1) + "/" +
+            format_number(p.rho2);
+  rank_flow(p);
+  return p;
+}
+
 std::vector<RankPoint> from_continuum_json(const nlohmann::json& j, const std::string& file, const RankSourceOptions& o) {
   if (!j["IS_steady"].is_number()) throw InputError(file + ": key 'IS_steady' is not a number (the run failed?)");
-  std::unique_ptr<LoadedCase> L;
-  if (j.contains("case_resolved_toml")) {
-    L = load_continuum_case(RawCase::from_string(j["case_resolved_toml"].get<std::string>(), file + " (case_resolved_toml)"), {});
-  } else {
-    if (o.case_name.empty())
-      throw InputError(file + ": a continuum summary without 'case_resolved_toml'; give the case it ran with: --case "
-                              "NAME|PATH [--set ...]");
-    L = load_continuum_case(RawCase::from_file(resolve_case_path(o.case_name)), overrides_of(o.sets));
-  }
+  if (j.contains("case_resolved_toml")) return {continuum_point_embedded(j, file)};
+  if (o.case_name.empty())
+    throw InputError(file + ": a continuum summary without 'case_resolved_toml'; give the case it ran with: --case "
+                            "NAME|PATH [--set ...]");
+  const auto L = load_continuum_case(RawCase::from_file(resolve_case_path(o.case_name)), overrides_of(o.sets));
   return {continuum_point(*L, j["IS_steady"].get<double>(), file)};
 }
 

@@ -94,6 +94,37 @@ TEST_F(RankCli, WritesRankingPointsJsonAndPngFromCsvAndDemReference) {
   EXPECT_EQ(j["closures"][0]["rank"], 1);
 }
 
+TEST_F(RankCli, ConvertsSweepCsvAndContinuumJsonOfTheSameCase) {
+  // A 3-point RPM sweep of cases/tumbler.toml and one `segflow --json` run of its 6 RPM point (8
+  // tubes across, so the runs take a second), ranked together.
+  const std::string set = " --set numerics.cells_across=8";
+  const std::string sw = (dir / "sw.csv").string(), js = (dir / "j6.json").string();
+  ASSERT_EQ(run_cli("sweep --case tumbler --vary flow.rpm=6,12,18" + set + " --jobs 1 --quiet --no-plots --out " + sw).status, 0);
+  const CliRun j = run_cli("--case tumbler --set flow.rpm=6" + set + " --json --quiet --no-plots --out " +
+                           (dir / "j6.h5").string() + " > " + js);
+  ASSERT_EQ(j.status, 0) << j.out;
+  const CliRun r = run_cli("rank " + sw + " " + js + " --case tumbler" + set + " --out " + (dir / "r").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto pts = read_rank_table((dir / "r_points.csv").string());
+  ASSERT_EQ(pts.size(), 4u);
+  const RankPoint &row6 = pts[0], &json6 = pts[3];
+  for (const RankPoint* p : {&row6, &json6}) {
+    EXPECT_DOUBLE_EQ(p->rpm, 6.0);
+    EXPECT_DOUBLE_EQ(p->drum_diameter, 0.15);
+    EXPECT_DOUBLE_EQ(p->rho2, 7900.0);
+    EXPECT_NEAR(p->shear_rate, 21.490175524245515, 1e-9);  // Eq. 3-3 at 28/24 deg, as in ranking_test
+    EXPECT_EQ(p->run_closure, "rheology");
+  }
+  EXPECT_DOUBLE_EQ(pts[2].rpm, 18.0);
+  EXPECT_NEAR(row6.IS, json6.IS, 1e-9);  // the sweep CSV carries 10 significant digits
+  EXPECT_DOUBLE_EQ(row6.run_f_ratio, json6.run_f_ratio);
+  // rank's mid-layer f/f_crit (w_s at y = -delta0/2, x = 0) against the run's own (its grid face
+  // nearest there): within the face offset, < 1 %.
+  const auto jr = nlohmann::json::parse(slurp("r.json"));
+  const double mid = jr["points"][3]["f_over_f_crit"]["rheology"]["mid_layer"].get<double>();
+  EXPECT_NEAR(mid / json6.run_f_ratio, 1.0, 1e-2);
+}
+
 TEST_F(RankCli, BadInputExits2NamingFileLineAndWritesNothing) {
   std::string bad = kTable;
   bad.replace(bad.find("0.33,0.15,8"), 11, "0.33,0.15,-8");
