@@ -8,7 +8,6 @@
 #include <set>
 
 #include "core/error.hpp"
-#include "measure/tumbler_boxes.hpp"
 #include "models/closure_checks.hpp"
 #include "models/critical_frequency.hpp"
 #include "models/rheology_functions.hpp"
@@ -71,6 +70,17 @@ FlowState state_at(const RankFlow& f, double pressure) {
 }
 
 // Pearson correlation of two rank vectors; NaN when either is constant.
+// Half chord of the free surface, L = R sin(Theta/2) with f = (Theta - sin Theta)/(2 pi) (§2.2);
+// bisection, as the continuum's DrumSection (models may not include measure/).
+double half_chord(double R, double fill) {
+  double lo = 0.0, hi = 2.0 * std::numbers::pi;
+  for (int k = 0; k < 200 && hi - lo > 1e-15; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    ((mid - std::sin(mid)) / (2.0 * std::numbers::pi) < fill ? lo : hi) = mid;
+  }
+  return R * std::sin(0.25 * (lo + hi));
+}
+
 double rank_pearson(const std::vector<double>& rx, const std::vector<double>& ry) {
   const double n = static_cast<double>(rx.size());
   const double mx = std::accumulate(rx.begin(), rx.end(), 0.0) / n, my = std::accumulate(ry.begin(), ry.end(), 0.0) / n;
@@ -119,8 +129,7 @@ RankFlow rank_flow(const RankPoint& p) {
   } else {
     f.shear_rate = p.shear_rate;
   }
-  const DrumSection sec = DrumSection::from_fill(0.5 * p.drum_diameter, p.fill);
-  f.delta0 = sec.L * std::sqrt(f.omega / f.shear_rate);
+  f.delta0 = half_chord(0.5 * p.drum_diameter, p.fill) * std::sqrt(f.omega / f.shear_rate);
   const double rho = m.rho_mean(m.c0), cos_t = std::cos(f.theta);
   f.pressure_grain = rho * m.g * m.d_small() * cos_t;  // Eq. 3-11, d as in Eq. 3-4 (d_small, Eq. 3-15)
   f.pressure_mid = p.packing * rho * m.g * cos_t * std::max(0.5 * f.delta0, 0.5 * m.d_mean(m.c0));  // §2.2, y = -delta0/2

@@ -13,6 +13,7 @@
 #include "cli/command.hpp"
 #include "cli/rank_plot.hpp"
 #include "cli/rank_sources.hpp"
+#include "io/atomic_file.hpp"
 #include "models/rank_table.hpp"
 
 namespace segflow::cli {
@@ -143,34 +144,30 @@ void print_ranking(const std::vector<RankPoint>& pts, const RankResult& r, const
   for (const auto& n : notes) std::cout << "note: " << n << "\n";
 }
 
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  if (!f) throw InputError("cannot write '" + path + "'");
-}
-
 int rank_command() {
-  const auto dir = std::filesystem::absolute(opt.out).parent_path();
-  if (!std::filesystem::is_directory(dir))
-    throw InputError("output directory '" + dir.string() + "' (from --out) does not exist");
+  check_destination(opt.out + ".json", "--out");  // before any work (exit 2)
   std::vector<RankPoint> pts;
   std::vector<std::string> notes;
   for (const auto& in : opt.inputs)
     for (auto& p : load_rank_source(in, opt.source, notes)) pts.push_back(std::move(p));
   const RankResult r = rank_closures(pts, opt.rank);
-  // Everything is computed; write to temporary names, then move into place together.
-  const std::vector<std::pair<std::string, std::string>> files = {
+  // Everything is computed: write each file under its temporary name, then move all into place.
+  const std::vector<std::pair<std::string, std::string>> texts = {
       {opt.out + ".csv", ranking_csv(r)},
       {opt.out + "_points.csv", write_rank_table(pts, derived_columns(r))},
       {opt.out + ".json", ranking_json(pts, r, notes).dump(2) + "\n"}};
+  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> moves;  // temporary -> final
+  for (const auto& [path, _] : texts) moves.emplace_back(temporary_path(path), path);
+  moves.emplace_back(temporary_path(opt.out + ".png"), opt.out + ".png");
   try {
-    for (const auto& [path, text] : files) write_file(path + ".tmp", text);
-    save_rank_plot(opt.out + ".png", pts, r);
+    for (std::size_t k = 0; k < texts.size(); ++k) write_text_atomically(moves[k].first, texts[k].second);
+    save_rank_plot(moves.back().first.string(), pts, r);
+    for (const auto& [tmp, final_path] : moves) std::filesystem::rename(tmp, final_path);
   } catch (...) {
-    for (const auto& [path, _] : files) std::filesystem::remove(path + ".tmp");
+    std::error_code ec;
+    for (const auto& [tmp, _] : moves) std::filesystem::remove(tmp, ec);
     throw;
   }
-  for (const auto& [path, _] : files) std::filesystem::rename(path + ".tmp", path);
   if (opt.json) {
     std::cout << ranking_json(pts, r, notes).dump(2) << "\n";
   } else {
