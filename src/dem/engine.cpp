@@ -30,6 +30,13 @@ void for_each_index(std::size_t n, std::size_t min_n, const Body& body) {
   }
 }
 
+// Grows capacity to 1.25 n when n no longer fits: pair counts fluctuate around a steady value, and
+// an exact fit would reallocate at every new maximum.
+template <class T>
+void reserve_with_headroom(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 4);
+}
+
 std::string fmt(double v) {
   std::ostringstream os;
   os.precision(4);
@@ -195,15 +202,20 @@ std::vector<std::string> Engine::initialize() {
 void Engine::rebuild_neighbours() {
   const auto t0 = Clock::now();
   const std::size_t n = x_.size();
-  std::vector<std::int32_t> body(n);
+  std::vector<std::int32_t>& body = body_;
+  body.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto m = static_cast<Motion>(motion_[i]);
     body[i] = m == Motion::Free ? -1 : (m == Motion::Frozen ? -2 : group_[i]);
   }
-  NeighbourList fresh = std::move(spare_);  // reuses the cached cell stencil
+  NeighbourList fresh = std::move(spare_);  // reuses the cached cell stencil and the buffers
   fresh.build(domain_, x_, r_, body, skin_ + rupture_max_);
   // Carry history over: both lists are sorted by (i, j), so a per-i merge finds surviving pairs.
-  std::vector<ContactHistory> nh(fresh.size());
+  // The previous history buffer is reused (with headroom, so that a steady state does not allocate).
+  std::vector<ContactHistory>& nh = hist_spare_;
+  reserve_with_headroom(nh, fresh.size());
+  reserve_with_headroom(out_, fresh.size());
+  nh.assign(fresh.size(), ContactHistory{});
   if (nl_.start.size() == n + 1) {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
@@ -217,7 +229,7 @@ void Engine::rebuild_neighbours() {
   }
   spare_ = std::move(nl_);
   nl_ = std::move(fresh);
-  hist_ = std::move(nh);
+  std::swap(hist_, nh);
   out_.assign(nl_.size(), PairOut{});
   x_build_ = x_;
   ++rebuilds_;

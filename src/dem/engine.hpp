@@ -212,6 +212,8 @@ class Engine {
 
   NeighbourList nl_, spare_;  // spare_: the previous list, whose buffers the next build reuses
   std::vector<ContactHistory> hist_;  // aligned with nl_.pairs
+  std::vector<ContactHistory> hist_spare_;  // the previous history's buffer, reused at the next rebuild
+  std::vector<std::int32_t> body_;          // rebuild scratch: rigid-body id of each particle
   struct PairOut {
     Vec3 f;  // force on i (j gets -f), N
     Vec3 c;  // n x F_t; torque on i is R_i c and on j is R_j c

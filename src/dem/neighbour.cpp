@@ -23,8 +23,8 @@ void NeighbourList::index_by_second(std::size_t n) {
   for (auto j : pj) ++jstart[j + 1];
   for (std::size_t j = 0; j < n; ++j) jstart[j + 1] += jstart[j];
   jpairs.resize(pj.size());
-  std::vector<std::uint32_t> fill(jstart.begin(), jstart.end() - 1);
-  for (std::size_t k = 0; k < pj.size(); ++k) jpairs[fill[pj[k]]++] = static_cast<std::uint32_t>(k);
+  fill_.assign(jstart.begin(), jstart.end() - 1);
+  for (std::size_t k = 0; k < pj.size(); ++k) jpairs[fill_[pj[k]]++] = static_cast<std::uint32_t>(k);
 }
 
 void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
@@ -50,7 +50,12 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
     inv_cs[a] = nc[a] / L;
   }
   const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
-  std::vector<std::uint32_t> cell_of(n), cell_start(ncell + 1, 0), cell_list(n);
+  std::vector<std::uint32_t>& cell_of = cell_of_;
+  std::vector<std::uint32_t>& cell_start = cell_start_;
+  std::vector<std::uint32_t>& cell_list = cell_list_;
+  cell_of.resize(n);
+  cell_start.assign(ncell + 1, 0);
+  cell_list.resize(n);
   auto cell_coord = [&](const Vec3& p, int a) {
     int c = static_cast<int>(std::floor((p[a] - dom.lo[a]) * inv_cs[a]));
     return std::clamp(c, 0, nc[a] - 1);
@@ -62,8 +67,8 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
   }
   for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
   {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_list[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    fill_.assign(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_list[fill_[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
   // Unique neighbour cells of every cell (a periodic axis with < 3 cells would repeat some);
   // kept between builds while the grid stays the same.
@@ -107,7 +112,13 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
 #ifdef _OPENMP
   if (n >= kParallelMin) nthreads = omp_get_max_threads();
 #endif
-  std::vector<std::vector<std::uint32_t>> tpi(nthreads), tpj(nthreads);
+  if (static_cast<int>(tpi_.size()) < nthreads) {
+    tpi_.resize(nthreads);
+    tpj_.resize(nthreads);
+    local_.resize(nthreads);
+  }
+  auto& tpi = tpi_;
+  auto& tpj = tpj_;
 #pragma omp parallel num_threads(nthreads)
   {
     int tid = 0;
@@ -116,7 +127,9 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
 #endif
     auto& my_i = tpi[tid];
     auto& my_j = tpj[tid];
-    std::vector<std::uint32_t> local;
+    my_i.clear();
+    my_j.clear();
+    auto& local = local_[tid];
     // schedule(static): thread t gets the t-th contiguous block of i, so concatenating the
     // per-thread lists in thread order gives the serial (sorted) order for any thread count.
 #pragma omp for schedule(static)

@@ -52,6 +52,9 @@ struct NeighbourList {
   std::array<int, 3> grid_{0, 0, 0};  // cached cell stencil of the last grid
   std::array<bool, 3> grid_periodic_{false, false, false};
   std::vector<std::uint32_t> nb_start_, nb_cells_;
+  // Scratch of build(), kept so that a rebuild in the steady state allocates nothing.
+  std::vector<std::uint32_t> cell_of_, cell_start_, cell_list_, fill_;
+  std::vector<std::vector<std::uint32_t>> tpi_, tpj_, local_;  // per thread
 };
 
 }  // namespace segflow::dem
