@@ -25,15 +25,21 @@ TEST(Sweep, AxisParsing) {
 TEST(Sweep, PointsEqualSingleRunsAndISGrowsWithSegregationVelocity) {
   const std::string path = resolve_case_path("shear_cell");
   const std::vector<Override> base = {{"closure.model", "constant"}, {"numerics.cells", "60"}};
-  const auto s = run_sweep(path, base, {parse_sweep_axis("closure.w_s=1e-4,1e-3,1e-2")}, 2, false);
+  const auto axis = parse_sweep_axis("closure.w_s=1e-4,1e-3,1e-2");
+  const auto s = run_sweep(path, base, {axis}, 2, false, {}, false);          // every point afresh
+  const auto cont = run_sweep(path, base, {axis}, 2, false, {}, true);        // each from its neighbour
   ASSERT_EQ(s.points.size(), 3u);
   for (std::size_t k = 0; k < 3; ++k) {
     ASSERT_TRUE(s.points[k].ok) << s.points[k].error;
+    ASSERT_TRUE(cont.points[k].ok) << cont.points[k].error;
     auto o = base;
     o.push_back({"closure.w_s", s.points[k].values[0]});
     auto L = load_continuum_case(RawCase::from_file(path), o);
     const auto single = run_continuum(*L->problem, L->numerics);
     EXPECT_EQ(single.IS_steady, s.points[k].result.IS_steady);  // deterministic: bit-identical
+    // Continuation: another start, the same root to the Newton tolerance (both have
+    // max|G|/lambda < 0.1 steady_tol, and IS moves by at most max|dc|).
+    EXPECT_NEAR(single.IS_steady, cont.points[k].result.IS_steady, L->numerics.steady_tol);
     if (k > 0) EXPECT_GT(s.points[k].result.IS_steady, s.points[k - 1].result.IS_steady);
   }
   const std::string csv = sweep_csv(s);
@@ -50,7 +56,7 @@ TEST(Sweep, FroudeScaleUpKeepsTheFroudeNumberAndEqualsTheSingleRuns) {
   // 0.15 m, 12 RPM; with --scale-boxes the IS boxes grow with D.
   const std::string path = resolve_case_path("tumbler");
   const std::vector<Override> base = {{"numerics.cells_along", "28"}, {"numerics.cells_across", "14"}};
-  const auto s = run_sweep(path, base, {parse_sweep_axis("geometry.diameter=0.15,0.6")}, 2, false, ScaleRule{"froude", true});
+  const auto s = run_sweep(path, base, {parse_sweep_axis("geometry.diameter=0.15,0.6")}, 2, false, ScaleRule{"froude", true}, false);
   ASSERT_EQ(s.points.size(), 2u);
   ASSERT_TRUE(s.points[0].ok && s.points[1].ok);
   EXPECT_NEAR(std::stod(s.points[1].derived_rpm), 6.0, 1e-9);  // 12 (0.15/0.6)^(1/2)

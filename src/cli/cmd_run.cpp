@@ -56,7 +56,7 @@ int run_continuum_case(const RunOptions& o) {
   }
   // Every destination is checked (and the staging directory made) before the run.
   OutputGeneration gen(out);
-  const ContinuumResult r = run_continuum(*L->problem, L->numerics, !o.quiet && !o.json);
+  const ContinuumResult r = segflow::run_continuum_case(*L, !o.quiet && !o.json);
   write_continuum_h5(gen.staged_main(), *L, r);
   if (!o.no_plots) {
     const std::string stem = gen.staged_stem();

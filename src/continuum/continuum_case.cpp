@@ -35,6 +35,12 @@ Schema continuum_schema(const std::string& geometry, const std::string& closure,
                    "steady equations; falls back to time integration if Newton fails) or time (CVODE until the steady test holds)"));
   s.add(real_key("numerics.warmup", "s", 0.0, 0.0, 1e9,
                  "CVODE time before the Newton solve (0: the geometry's default, 2 relaxation times; tumbler: one revolution)"));
+  s.add(bool_key("numerics.grid_sequencing", true,
+                 "Newton path: first solve a companion grid of half the resolution (its time integration gives t_steady), "
+                 "then Newton on the case's grid from the companion's root; also gives the Richardson error estimate"));
+  s.add(real_key("numerics.accuracy", "-", 0.0, 0.0, 0.5,
+                 "relative accuracy of the steady IS that picks the grid: the grid doubles from the companion until the "
+                 "Richardson estimate is below it (0: the case's grid)"));
   s.add_table_doc("initial", "Initial state.");
   s.add(string_key("initial.state", std::string("mixed"), {"mixed", "segregated", "inverted"},
                    "mixed: c = c0 everywhere; segregated: species 1 on top; inverted: species 1 at the bottom"));
@@ -75,6 +81,8 @@ std::unique_ptr<LoadedCase> load_continuum_case(RawCase raw, const std::vector<O
   L.numerics.max_steps = c.integer("numerics.max_steps");
   L.numerics.steady_solver = c.str("numerics.steady_solver");
   L.numerics.warmup = c.real("numerics.warmup");
+  L.numerics.grid_sequencing = c.boolean("numerics.grid_sequencing");
+  L.numerics.accuracy = c.real("numerics.accuracy");
   ProblemInputs in;
   in.c = &L.resolved;
   in.mixture = &L.mixture;

@@ -23,6 +23,8 @@ struct NumericsOptions {
   long max_steps = 500000;
   std::string steady_solver = "newton";  // "newton" (KINSOL after a CVODE warm-up) or "time"
   double warmup = 0.0;                   // s; 0: the problem's newton_warmup()
+  bool grid_sequencing = true;           // Newton path: solve a half-resolution companion first
+  double accuracy = 0.0;                 // relative IS tolerance that picks the grid (0: the case's grid)
 };
 
 struct LoadedCase {

@@ -1,5 +1,6 @@
 #include "continuum/continuum_writer.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "continuum/field_writer.hpp"
@@ -39,6 +40,20 @@ void write_solver_stats(Hdf5File& f, const std::string& group, const SolverStats
   f.attr(group, "method", s.method);
 }
 
+// Grid sequencing's grids and the Richardson estimate of the steady IS's discretisation error.
+nlohmann::json discretisation_json(const ContinuumResult& r) {
+  nlohmann::json grids = nlohmann::json::array();
+  for (const auto& g : r.grids)
+    grids.push_back({{"resolution", g.resolution}, {"unknowns", g.unknowns}, {"IS", g.IS}, {"newton_iters", g.newton_iters}});
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"IS_error_estimate", num(r.IS_error)},
+          {"IS_error_relative", num(r.IS_error / r.IS_steady)},
+          {"IS_error_bracket", {num(r.IS_error_low), num(r.IS_error_high)}},
+          {"method", "Richardson from the last two grids (ratio 2), order 2; bracket: orders 2 and 1"},
+          {"observed_order", num(r.observed_order)},
+          {"grids", grids}};
+}
+
 std::vector<std::string> all_warnings(const LoadedCase& L, const ContinuumResult& r) {
   std::vector<std::string> w = L.warnings;
   w.insert(w.end(), r.warnings.begin(), r.warnings.end());
@@ -53,6 +68,8 @@ nlohmann::json continuum_summary_json(const LoadedCase& L, const ContinuumResult
   j["IS_steady_std"] = r.plateau.stddev;
   j["steady_window_s"] = {r.plateau.t_start, r.plateau.t_end};
   j["t_steady"] = r.steady_reached && r.t_steady >= 0.0 ? nlohmann::json(r.t_steady) : nlohmann::json(nullptr);
+  if (r.t_steady_resolution > 0) j["t_steady_grid"] = r.t_steady_resolution;
+  if (!r.grids.empty()) j["discretisation"] = discretisation_json(r);
   j["steady_reached"] = r.steady_reached;
   j["t_final"] = r.t_final;
   j["IS_final"] = r.IS_final;
@@ -106,6 +123,13 @@ void write_continuum_h5(const std::string& path, const LoadedCase& L, const Cont
   f.attr("/", "steady_window_start_s", r.plateau.t_start);
   f.attr("/", "steady_window_end_s", r.plateau.t_end);
   f.attr("/", "t_steady_s", r.steady_reached ? r.t_steady : -1.0);
+  if (r.t_steady_resolution > 0) f.attr("/", "t_steady_grid", static_cast<long>(r.t_steady_resolution));
+  if (!r.grids.empty()) {
+    f.attr("/", "IS_error_estimate", r.IS_error);
+    f.attr("/", "IS_error_bracket_low", r.IS_error_low);
+    f.attr("/", "IS_error_bracket_high", r.IS_error_high);
+    f.attr("/", "discretisation_json", discretisation_json(r).dump());
+  }
   f.attr("/", "mass_error", r.mass_error);
   f.attr("/", "c_min", r.c_min);
   f.attr("/", "c_max", r.c_max);
@@ -147,8 +171,17 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
   os << "  steady IS            " << r.IS_steady << "  (normalised " << r.IS_steady_normalized;
   if (r.newton.converged) os << ", exact steady state of the discrete equations)\n";
   else os << ", std " << r.plateau.stddev << " over t = " << r.plateau.t_start << " .. " << r.plateau.t_end << " s)\n";
+  if (std::isfinite(r.IS_error)) {
+    os << "  discretisation error ~" << 100.0 * r.IS_error / r.IS_steady << " % of IS (Richardson, grids";
+    for (const auto& g : r.grids) os << " " << g.resolution;
+    os << "; " << 100.0 * r.IS_error_low / r.IS_steady << " .. " << 100.0 * r.IS_error_high / r.IS_steady
+       << " % for orders 2 .. 1)\n";
+  }
   if (r.newton.converged) {
-    if (r.t_steady >= 0.0)
+    if (r.t_steady >= 0.0 && r.t_steady_resolution > 0)
+      os << "  IS within 1 %        from t = " << r.t_steady << " s on (time integration of the companion grid "
+         << r.t_steady_resolution << ", checked to t = " << r.t_final << " s)\n";
+    else if (r.t_steady >= 0.0)
       os << "  IS within 1 %        from t = " << r.t_steady << " s on (time integration checked to t = " << r.t_final << " s)\n";
     else os << "  IS within 1 %        not yet by the end of the warm-up (t = " << r.t_final << " s)\n";
   } else if (r.steady_reached) {

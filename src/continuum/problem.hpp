@@ -49,6 +49,13 @@ class ContinuumProblem {
   // not applied before it either.
   virtual double newton_warmup() const { return 2.0 / relaxation_rate(); }
   double initial_mass() const { return static_cast<double>(initial_mass_); }
+  // Grid sequencing (runner.hpp): the number of cells across the domain that sets the grid
+  // (0: the geometry has no such number), the same problem with n of them (nullptr when n does
+  // not fit the grid's constraints; valid while the case this problem was loaded from lives), and
+  // a state of this problem sampled from a steady state c of the same problem on another grid.
+  virtual std::size_t resolution() const { return 0; }
+  virtual std::unique_ptr<ContinuumProblem> at_resolution(std::size_t /*n*/) const { return nullptr; }
+  virtual std::vector<double> prolong(const ContinuumProblem& /*other*/, const double* /*c*/) const { return {}; }
   virtual nlohmann::json regime() const = 0;  // I range, Pe, Fr, ... with units in the names
   virtual std::vector<std::string> warnings() const = 0;
   virtual std::vector<std::string> closure_terms() const = 0;

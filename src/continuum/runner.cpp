@@ -6,6 +6,7 @@
 //   accept_steady          steady IS, and t_steady from the recorded (and extended) IS(t)
 //   integrate_to_steady    the time path, and the fallback when no rung converges
 #include "continuum/runner.hpp"
+#include "continuum/steady_solve.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -31,6 +32,9 @@ constexpr double kSettleFraction = 0.01;
 constexpr int kSettleBudget = 10;
 // Step budget of the pseudo-transient continuation.
 constexpr long kPseudoSteps = 5000;
+// From a prolonged or neighbouring root, Newton that has not converged in this many iterations
+// is cycling on the limiters' kinks (measured: 8-25 when it converges), so the next rung starts.
+constexpr long kGuessIters = 40;
 
 // First time after which IS(t) stays within kSettleFraction of IS_steady (over the recorded series);
 // negative if the last sample is still outside.
@@ -197,19 +201,8 @@ void ContinuumRun::finish_from_series() {
 }
 
 bool ContinuumRun::newton_from(FvSystem& steady, std::vector<double>& c, const SteadyOptions& so) {
-  r_.newton = solve_steady(steady, sys_.mass_weights(), p_.initial_mass(), p_.conserved_row(), lambda_, c, so);
-  if (!r_.newton.converged) return false;
-  const auto [lo, hi] = p_.bounds(c.data());
-  const double tol = std::max(1e-12, kNewtonBoundFactor * so.ftol);
-  if (lo < -tol || hi > 1.0 + tol) {
-    r_.newton.converged = false;
-    std::ostringstream os;
-    os << "root outside 0 <= c <= 1 (c in [" << lo << ", " << hi << "])";
-    r_.newton.message = os.str();
-    return false;
-  }
-  repair_bounds(c, sys_.mass_weights(), stencil_);  // below the solve's accuracy; conservative
-  return true;
+  r_.newton = checked_newton(p_, steady, stencil_, c, so);
+  return r_.newton.converged;
 }
 
 // Pseudo-transient continuation: CVODE on dc/dt = G(c) (the steady equations, no delay), whose
@@ -403,7 +396,61 @@ ContinuumResult ContinuumRun::run() {
 
 }  // namespace
 
-ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& opt, bool progress_bar) {
+SteadyStats checked_newton(ContinuumProblem& p, FvSystem& steady, const SparsityPattern& stencil, std::vector<double>& c,
+                           const SteadyOptions& so) {
+  const auto& w = p.system().mass_weights();
+  SteadyStats st = solve_steady(steady, w, p.initial_mass(), p.conserved_row(), p.relaxation_rate(), c, so);
+  if (!st.converged) return st;
+  const auto [lo, hi] = p.bounds(c.data());
+  const double tol = std::max(1e-12, kNewtonBoundFactor * so.ftol);
+  if (lo < -tol || hi > 1.0 + tol) {
+    st.converged = false;
+    std::ostringstream os;
+    os << "root outside 0 <= c <= 1 (c in [" << lo << ", " << hi << "])";
+    st.message = os.str();
+    return st;
+  }
+  repair_bounds(c, w, stencil);  // below the solve's accuracy; conservative
+  return st;
+}
+
+bool newton_from_guess(ContinuumProblem& p, const NumericsOptions& opt, std::vector<double>& c, SteadyStats& stats,
+                       std::string& how) {
+  FvSystem* steady = p.steady_system();
+  if (!steady) return false;
+  const SparsityPattern stencil = p.system().jacobian_pattern();
+  SteadyOptions so;
+  so.ftol = 0.1 * opt.steady_tol;
+  const std::vector<double> guess = c;
+  long iters = 0;
+  auto attempt = [&](long setup_every, long max_iters = kGuessIters) {
+    so.setup_every = setup_every;
+    so.max_iters = max_iters;
+    stats = checked_newton(p, *steady, stencil, c, so);
+    iters += stats.iters;
+    stats.iters = iters;
+    return stats.converged;
+  };
+  how = "KINSOL exact Newton";
+  if (attempt(1)) return true;
+  c = guess;  // limiter kinks: a Jacobian frozen over a few iterations often does not cycle
+  how = "KINSOL Newton with the Jacobian refreshed every 5 iterations";
+  if (attempt(5)) return true;
+  // The smooth first-order variant from the same guess, then the scheme from its root (the
+  // ladder's continuation, without the time integration).
+  if (!p.set_low_order(true)) return false;
+  c = guess;
+  const bool low = attempt(1, SteadyOptions{}.max_iters);
+  p.set_low_order(false);
+  if (!low) return false;
+  const std::vector<double> low_root = c;
+  how = "KINSOL Newton from the first-order scheme's steady state (itself by Newton from the same start)";
+  if (attempt(1)) return true;
+  c = low_root;
+  return attempt(5);
+}
+
+ContinuumResult run_ladder(ContinuumProblem& problem, const NumericsOptions& opt, bool progress_bar) {
   ContinuumRun run(problem, opt, progress_bar);
   return run.run();
 }

@@ -1,5 +1,16 @@
 // Finds the steady IS of a continuum problem, or integrates it to numerics.t_end, observing
-// IS(t) on the §5 boxes after every CVODE step. Two steady paths (numerics.steady_solver):
+// IS(t) on the §5 boxes after every CVODE step.
+//
+// Grid sequencing (numerics.grid_sequencing, default on, Newton path): the problem is first
+// solved on a companion grid of half its resolution, by the ladder below (warm-up, Newton, the
+// time to steady state from the companion's IS(t)); the problem's own grid then starts Newton
+// from the companion's root, with no time integration. The two steady IS give a Richardson
+// estimate of the discretisation error (nominal order 2; bracket orders 2 to 1). With
+// numerics.accuracy > 0, run_continuum_case() doubles the grid from the companion until the
+// estimate is within that relative accuracy. If Newton from the companion's root fails, the
+// problem's own grid runs the ladder below.
+//
+// Two steady paths (numerics.steady_solver):
 //  - newton (default): CVODE warm-up (problem.newton_warmup()), then KINSOL on the problem's
 //    steady equations with the mass constraint; accepted only if it converges inside [0, 1],
 //    otherwise the time path continues from the warm-up.
@@ -42,8 +53,28 @@ struct ContinuumResult {
   std::vector<double> t, IS, IS_normalized, residual;
   std::vector<double> c_final;
   std::vector<std::string> warnings;
+  // Grid sequencing: the grids solved (coarse to fine) and the Richardson estimate of the
+  // discretisation error of IS_steady (absolute; NaN without two grids).
+  struct Grid {
+    std::size_t resolution = 0;  // cells across (tumbler: streamtubes; shear cell: cells)
+    std::size_t unknowns = 0;
+    double IS = 0.0;
+    long newton_iters = 0;
+    std::string how;  // the rung that converged (finer grids)
+  };
+  std::vector<Grid> grids;
+  double IS_error = NAN, IS_error_low = NAN, IS_error_high = NAN;  // order 2; bracket for orders 2 .. 1
+  double observed_order = NAN;         // from three grids, when there are three
+  std::size_t t_steady_resolution = 0; // grid whose time integration gave t_steady and the series
 };
 
-ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& opt, bool progress_bar = false);
+// Runs `problem` on its own grid (grid sequencing through a coarser companion when enabled).
+// `start` (continuation, e.g. a sweep neighbour's c_final on the same grid): the problem's own
+// grid starts Newton from it instead of from the companion's root (which stays the fallback).
+ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& opt, bool progress_bar = false,
+                              const std::vector<double>& start = {});
+// As run_continuum, and with numerics.accuracy > 0 picks the grid: L.problem is replaced by the
+// problem on the chosen grid (so that the writers see the grid of c_final).
+ContinuumResult run_continuum_case(LoadedCase& L, bool progress_bar = false, const std::vector<double>& start = {});
 
 }  // namespace segflow

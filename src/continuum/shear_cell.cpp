@@ -37,11 +37,12 @@ const GeometryRegistry::Registration registration({
 
 }  // namespace
 
-ShearCell::ShearCell(const ProblemInputs& in)
-    : mix_(*in.mixture), closure_(in.closure), diffusion_(in.diffusion), warnings_(in.warnings) {
+ShearCell::ShearCell(const ProblemInputs& in, std::size_t cells)
+    : in_(in),
+      mix_(*in.mixture), closure_(in.closure), diffusion_(in.diffusion), warnings_(in.warnings) {
   const Case& c = *in.c;
   H_ = c.real("geometry.height");
-  n_ = static_cast<std::size_t>(c.integer("numerics.cells"));
+  n_ = cells > 0 ? cells : static_cast<std::size_t>(c.integer("numerics.cells"));
   dy_ = H_ / static_cast<double>(n_);
   boxes_ = static_cast<std::size_t>(c.integer("output.boxes"));
   if (boxes_ > n_) c.fail("output.boxes", "more IS boxes (" + std::to_string(boxes_) + ") than cells (" + std::to_string(n_) + "); use at most numerics.cells boxes");
@@ -91,6 +92,21 @@ ShearCell::ShearCell(const ProblemInputs& in)
   flux_.resize(n_ + 1);
   const auto c0 = initial_state();
   for (std::size_t i = 0; i < n_; ++i) initial_mass_ += static_cast<long double>(weights_[i]) * c0[i];
+}
+
+std::vector<double> ShearCell::prolong(const ContinuumProblem& other, const double* c) const {
+  const auto* o = dynamic_cast<const ShearCell*>(&other);
+  if (!o || o->H_ != H_) return {};
+  std::vector<double> out(n_, 0.0);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double a = static_cast<double>(i) * dy_, b = a + dy_;
+    const auto first = static_cast<std::size_t>(std::floor(a / o->dy_));
+    for (std::size_t k = std::min(first, o->n_ - 1); k < o->n_ && static_cast<double>(k) * o->dy_ < b; ++k) {
+      const double overlap = std::min(b, (k + 1) * o->dy_) - std::max(a, k * o->dy_);
+      if (overlap > 0) out[i] += c[k] * overlap / dy_;
+    }
+  }
+  return out;
 }
 
 }  // namespace segflow

@@ -18,7 +18,8 @@ namespace segflow {
 
 class ShearCell final : public ContinuumProblem, public FvSystem {
  public:
-  explicit ShearCell(const ProblemInputs& in);
+  // cells: numerics.cells unless > 0 (grid sequencing).
+  explicit ShearCell(const ProblemInputs& in, std::size_t cells = 0);
 
   // FvSystem
   std::size_t size() const override { return n_; }
@@ -54,6 +55,13 @@ class ShearCell final : public ContinuumProblem, public FvSystem {
   // ContinuumProblem
   FvSystem& system() override { return *this; }
   std::string name() const override { return "shear_cell"; }
+  std::size_t resolution() const override { return n_; }
+  std::unique_ptr<ContinuumProblem> at_resolution(std::size_t n) const override {
+    if (n < boxes_) return nullptr;  // the IS boxes need at least one cell each
+    return std::make_unique<ShearCell>(in_, n);
+  }
+  // Cell averages of the other grid's piecewise-constant profile.
+  std::vector<double> prolong(const ContinuumProblem& other, const double* c) const override;
 
   std::vector<double> initial_state() const override {
     std::vector<double> c(n_, mix_.c0);
@@ -105,6 +113,7 @@ class ShearCell final : public ContinuumProblem, public FvSystem {
   const std::vector<double>& D_faces() const { return D_face_; }
 
  private:
+  ProblemInputs in_;  // for at_resolution: points to the case, which outlives the run
   Mixture mix_;
   std::shared_ptr<const Closure> closure_;
   std::shared_ptr<const DiffusionModel> diffusion_;

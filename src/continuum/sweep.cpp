@@ -66,15 +66,15 @@ double ScaleRule::exponent() const {
   throw InputError("--scale: unknown rule '" + name + "'; allowed: " + kScaleRules);
 }
 
-SweepResult run_sweep(const std::string& case_path, const std::vector<Override>& base, const std::vector<SweepAxis>& axes,
-                      int jobs, bool progress_bar, const ScaleRule& rule) {
-  const auto start = std::chrono::steady_clock::now();
-  SweepResult s;
+SweepPlan plan_sweep(const std::string& case_path, const std::vector<Override>& base, const std::vector<SweepAxis>& axes,
+                     const ScaleRule& rule) {
+  SweepPlan plan{RawCase::from_file(case_path), {}, {}};
+  SweepResult& s = plan.result;
   s.axes = axes;
   s.rule = rule;
   std::size_t total = 1;
   for (const auto& a : axes) total *= a.values.size();
-  const RawCase raw = RawCase::from_file(case_path);
+  const RawCase& raw = plan.raw;
   // Scale rule: the reference drum is the base case itself.
   std::size_t diameter_axis = axes.size();
   double k_rule = 0.0, D_ref = 0.0, N_ref = 0.0, box_ref = 0.0;
@@ -98,7 +98,7 @@ SweepResult run_sweep(const std::string& case_path, const std::vector<Override>&
   } else if (rule.boxes) {
     throw InputError("--scale-boxes needs a --scale rule");
   }
-  std::vector<std::vector<Override>> overrides(total);
+  plan.overrides.resize(total);
   for (std::size_t k = 0; k < total; ++k) {
     SweepPoint p;
     std::size_t rest = k;
@@ -119,28 +119,59 @@ SweepResult run_sweep(const std::string& case_path, const std::vector<Override>&
       }
     }
     load_continuum_case(raw, o);  // validation only: any bad point stops the sweep before it runs
-    overrides[k] = std::move(o);
+    plan.overrides[k] = std::move(o);
     s.points.push_back(std::move(p));
   }
+  return plan;
+}
+
+std::vector<std::vector<std::size_t>> sweep_chains(const SweepPlan& plan) {
+  const std::size_t total = plan.result.points.size();
+  const std::size_t run = plan.result.axes.empty() ? total : plan.result.axes.back().values.size();
+  std::vector<std::vector<std::size_t>> chains;
+  for (std::size_t k = 0; k < total; ++k) {
+    if (k % run == 0) chains.emplace_back();
+    chains.back().push_back(k);
+  }
+  return chains;
+}
+
+void run_sweep_points(SweepPlan& plan, const std::vector<std::size_t>& order, bool continuation, std::vector<double> start) {
+  for (std::size_t k : order) {
+    SweepPoint& p = plan.result.points.at(k);
+    try {
+      auto L = load_continuum_case(plan.raw, plan.overrides[k]);
+      p.result = run_continuum_case(*L, false, continuation ? start : std::vector<double>{});
+      const auto reg = L->problem->regime();
+      if (reg.contains("Froude")) p.froude = reg["Froude"].get<double>();
+      if (reg.contains("Peclet")) p.peclet = reg["Peclet"].get<double>();
+      p.warnings = L->warnings;
+      p.warnings.insert(p.warnings.end(), p.result.warnings.begin(), p.result.warnings.end());
+      p.ok = true;
+      if (p.result.newton.converged) start = p.result.c_final;
+    } catch (const NumericalError& e) {
+      p.error = e.what();
+    }
+  }
+}
+
+SweepResult run_sweep(const std::string& case_path, const std::vector<Override>& base, const std::vector<SweepAxis>& axes,
+                      int jobs, bool progress_bar, const ScaleRule& rule, bool continuation) {
+  const auto start = std::chrono::steady_clock::now();
+  SweepPlan plan = plan_sweep(case_path, base, axes, rule);
+  const auto chains = continuation ? sweep_chains(plan) : [&] {
+    std::vector<std::vector<std::size_t>> single;
+    for (std::size_t k = 0; k < plan.result.points.size(); ++k) single.push_back({k});
+    return single;
+  }();
+  const std::size_t total = plan.result.points.size();
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex bar_mutex;
   ProgressBar bar("sweep", progress_bar);
   auto worker = [&] {
-    for (std::size_t k; (k = next++) < total;) {
-      SweepPoint& p = s.points[k];
-      try {
-        auto L = load_continuum_case(raw, overrides[k]);
-        p.result = run_continuum(*L->problem, L->numerics, false);
-        const auto reg = L->problem->regime();
-        if (reg.contains("Froude")) p.froude = reg["Froude"].get<double>();
-        if (reg.contains("Peclet")) p.peclet = reg["Peclet"].get<double>();
-        p.warnings = L->warnings;
-        p.warnings.insert(p.warnings.end(), p.result.warnings.begin(), p.result.warnings.end());
-        p.ok = true;
-      } catch (const NumericalError& e) {
-        p.error = e.what();
-      }
-      const std::size_t d = ++done;
+    for (std::size_t c; (c = next++) < chains.size();) {
+      run_sweep_points(plan, chains[c], continuation);
+      const std::size_t d = done += chains[c].size();
       std::lock_guard<std::mutex> lock(bar_mutex);
       bar.update(static_cast<double>(d) / static_cast<double>(total), std::to_string(d) + "/" + std::to_string(total) + " runs");
     }
@@ -149,8 +180,8 @@ SweepResult run_sweep(const std::string& case_path, const std::vector<Override>&
   for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   bar.finish();
-  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return s;
+  plan.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return std::move(plan.result);
 }
 
 std::string sweep_csv(const SweepResult& s) {

@@ -47,9 +47,27 @@ struct SweepResult {
   double wall_s = 0.0;
 };
 
-// Validates every grid point first (InputError before any run), then runs them in parallel.
+// A validated sweep, not yet run: the base case, each point's overrides and the empty result.
+struct SweepPlan {
+  RawCase raw;
+  std::vector<std::vector<Override>> overrides;  // per point, row-major over the axes
+  SweepResult result;                             // axes, rule and points (values; not run)
+};
+// Validates every grid point (InputError before any run).
+SweepPlan plan_sweep(const std::string& case_path, const std::vector<Override>& base, const std::vector<SweepAxis>& axes,
+                     const ScaleRule& rule = {});
+// Neighbours along the last axis, one chain per combination of the other axes: the order in
+// which continuation runs the points.
+std::vector<std::vector<std::size_t>> sweep_chains(const SweepPlan& plan);
+// Runs these points of the plan, in this order, into plan.result.points. With `continuation`,
+// each point's Newton starts from the previous point's steady state (the first from `start`,
+// when given); otherwise every point starts afresh. A point that fails does not break the chain:
+// the next starts from the last success.
+void run_sweep_points(SweepPlan& plan, const std::vector<std::size_t>& order, bool continuation,
+                      std::vector<double> start = {});
+// plan_sweep, then the chains in parallel on `jobs` threads (each chain in order).
 SweepResult run_sweep(const std::string& case_path, const std::vector<Override>& base, const std::vector<SweepAxis>& axes,
-                      int jobs, bool progress_bar, const ScaleRule& rule = {});
+                      int jobs, bool progress_bar, const ScaleRule& rule = {}, bool continuation = true);
 
 std::string sweep_csv(const SweepResult& s);
 

@@ -57,12 +57,15 @@ TumblerInitialState balanced_initial(const StreamtubeGrid& g, const TumblerSetti
 
 }  // namespace
 
-TumblerProblem::TumblerProblem(const ProblemInputs& in)
-    : mix_(*in.mixture),
+TumblerProblem::TumblerProblem(const ProblemInputs& in) : TumblerProblem(in, read_tumbler_settings(*in.c, *in.mixture)) {}
+
+TumblerProblem::TumblerProblem(const ProblemInputs& in, TumblerSettings settings)
+    : in_(in),
+      mix_(*in.mixture),
       closure_(in.closure),
       diffusion_(in.diffusion),
       warnings_(in.warnings),
-      set_(read_tumbler_settings(*in.c, *in.mixture)),
+      set_(std::move(settings)),
       grid_(set_.sec, set_.delta0, set_.omega, set_.cells_along, set_.cells_across),
       weights_(mass_weights_of(grid_)),
       initial_(balanced_initial(grid_, set_, mix_.c0, weights_)),
@@ -77,6 +80,8 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in)
   warnings_.insert(warnings_.end(), reg.warnings.begin(), reg.warnings.end());
   for (std::size_t i = 0; i < size(); ++i) initial_mass_ += static_cast<long double>(weights_[i]) * c_init_[i];
   bed_.rewind(outflows(c_init_.data()));
+  in_.c = nullptr;
+  in_.mixture = &mix_;
   sx_.resize(grid_.cells());
   sy_.resize(grid_.cells());
   fx_.resize(grid_.face_flux().size());
@@ -140,6 +145,45 @@ double TumblerProblem::concentration_at(double x, double y, double t, const doub
     case StreamtubeGrid::Source::Bed: return bed_at(s.cell, s.s, t, c);
   }
   return 0.0;
+}
+
+std::unique_ptr<ContinuumProblem> TumblerProblem::at_resolution(std::size_t n) const {
+  // Same columns per tube crossing, so that every tube still meets the bottom at a column face.
+  const std::size_t per = set_.cells_along / (2 * set_.cells_across);
+  if (n < 2) return nullptr;
+  TumblerSettings s = set_;
+  s.cells_across = n;
+  s.cells_along = 2 * n * per;
+  ProblemInputs in = in_;
+  in.warnings.clear();
+  return std::make_unique<TumblerProblem>(in, std::move(s));
+}
+
+std::vector<double> TumblerProblem::prolong(const ContinuumProblem& other, const double* c_other) const {
+  const auto* o = dynamic_cast<const TumblerProblem*>(&other);
+  if (!o) return {};
+  // Layer cells: the other grid's layer field averaged over 4 x 4 points of each cell (both
+  // layers cover the same region, so every point is a layer point there too); bands: the steady
+  // relation b = c_out.
+  constexpr int m = 4;
+  std::vector<double> c(size(), mix_.c0);
+  const auto& ncol = grid_.cells_per_column();
+  const double L = set_.sec.L;
+  for (std::size_t i = 0; i < grid_.cells_along(); ++i)
+    for (std::size_t j = 0; j < ncol[i]; ++j) {
+      double sum = 0.0, wsum = 0.0;
+      for (int a = 0; a < m; ++a) {
+        const double xi = grid_.xi_faces()[i] + (a + 0.5) / m * grid_.xi_widths()[i];
+        const double y_top = grid_.streamline_y(xi, grid_.tube(i, j)), y_bot = grid_.streamline_y(xi, grid_.tube(i, j) + 1);
+        const double h = y_top - y_bot;
+        if (!(h > 0.0)) continue;
+        for (int b = 0; b < m; ++b) sum += h * o->concentration_at(xi * L, y_bot + (b + 0.5) / m * h, 0.0, c_other);
+        wsum += m * h;
+      }
+      if (wsum > 0.0) c[grid_.cell(i, j)] = sum / wsum;
+    }
+  for (std::size_t k = 0; k < grid_.bands(); ++k) c[grid_.cells() + k] = c[grid_.outflow_cell(k)];
+  return c;
 }
 
 std::string TumblerProblem::steady_unavailable() const {

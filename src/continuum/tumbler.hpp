@@ -40,6 +40,8 @@ namespace segflow {
 class TumblerProblem final : public ContinuumProblem, public FvSystem {
  public:
   explicit TumblerProblem(const ProblemInputs& in);
+  // The same drum with `settings` (e.g. another grid) instead of the case's keys.
+  TumblerProblem(const ProblemInputs& in, TumblerSettings settings);
   TumblerProblem(const TumblerProblem&) = delete;
   TumblerProblem& operator=(const TumblerProblem&) = delete;
 
@@ -75,6 +77,9 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   std::vector<std::string> warnings() const override { return warnings_; }
   std::vector<std::string> closure_terms() const override { return closure_->terms(); }
   std::string name() const override { return "tumbler"; }
+  std::size_t resolution() const override { return grid_.cells_across(); }
+  std::unique_ptr<ContinuumProblem> at_resolution(std::size_t n) const override;
+  std::vector<double> prolong(const ContinuumProblem& other, const double* c) const override;
 
   // For the writers, tests and tools.
   const TumblerSettings& settings() const { return set_; }
@@ -117,6 +122,7 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   void build_faces();
   std::vector<double> outflows(const double* c) const;
 
+  ProblemInputs in_;  // without the case: enough to build the drum again on another grid
   Mixture mix_;
   std::shared_ptr<const Closure> closure_;
   std::shared_ptr<const DiffusionModel> diffusion_;

@@ -1,0 +1,111 @@
+// Grid sequencing, the Richardson error estimate, numerics.accuracy and continuation (issue 14).
+// References come from finer grids of the same runs: IS on M/2, M and 2M, extrapolated with the
+// order observed on those three grids.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "continuum/continuum_case.hpp"
+#include "continuum/runner.hpp"
+#include "core/case_paths.hpp"
+
+using namespace segflow;
+
+namespace {
+
+std::unique_ptr<LoadedCase> load_main(std::vector<std::string> sets) {
+  std::vector<Override> o;
+  for (const auto& s : sets) o.push_back(parse_override(s));
+  return load_continuum_case(RawCase::from_file(resolve_case_path("tumbler")), o);
+}
+
+struct Reference {
+  double IS = 0.0, order = 0.0;
+};
+// IS extrapolated from the runs on M (companion M/2) and 2M (companion M): three grids.
+Reference reference(const ContinuumResult& on_M, const ContinuumResult& on_2M) {
+  const double d1 = on_M.grids.at(1).IS - on_M.grids.at(0).IS, d2 = on_2M.grids.at(1).IS - on_2M.grids.at(0).IS;
+  Reference ref;
+  ref.order = std::log2(d1 / d2);
+  ref.IS = on_2M.grids.at(1).IS + d2 / (std::pow(2.0, ref.order) - 1.0);
+  return ref;
+}
+
+TEST(GridSequencing, ErrorEstimateBracketsTheTrueErrorOnThreeCases) {
+  // The default grid (28 tubes; companion 14): the bracket [order 2, order 1] of the Richardson
+  // estimate contains the error against the three-grid extrapolation, whose own order lies in
+  // (1, 2) on these cases. (Density ratio 2 instead, species2.rho = 5000, converges at order
+  // 2.4 there: the estimate is then conservative by 1.4x; validation/tumbler/NOTES.md.)
+  for (const auto& extra : std::vector<std::string>{"geometry.fill=0.5", "geometry.fill=0.3", "flow.rpm=6"}) {
+    auto L = load_main({extra});
+    const auto r = run_continuum(*L->problem, L->numerics);
+    auto L2 = load_main({extra, "numerics.cells_across=56"});
+    const auto r2 = run_continuum(*L2->problem, L2->numerics);
+    ASSERT_EQ(r.grids.size(), 2u) << r.path;
+    ASSERT_EQ(r.grids[0].resolution, 14u);
+    ASSERT_EQ(r2.grids[0].resolution, 28u);
+    EXPECT_NEAR(r2.grids[0].IS, r.IS_steady, 1e-6);  // the same grid solved twice, to the Newton tolerance
+    const Reference ref = reference(r, r2);
+    const double err = std::abs(r.IS_steady - ref.IS);
+    std::printf("%s: IS %.6f, reference %.6f (order %.2f), error %.3g in [%.3g, %.3g], estimate %.3g\n", extra.c_str(),
+                r.IS_steady, ref.IS, ref.order, err, r.IS_error_low, r.IS_error_high, r.IS_error);
+    ASSERT_GT(ref.order, 1.0);
+    ASSERT_LT(ref.order, 2.0);
+    EXPECT_LE(r.IS_error_low, err) << extra;
+    EXPECT_GE(r.IS_error_high, err) << extra;
+  }
+}
+
+TEST(GridSequencing, AccuracyPicksAGridThatMeetsIt) {
+  auto L = load_main({"numerics.accuracy=0.01"});
+  const auto r = run_continuum_case(*L);
+  auto L2 = load_main({"numerics.accuracy=0.004"});
+  const auto r2 = run_continuum_case(*L2);
+  ASSERT_GE(r2.grids.size(), 3u) << r2.path;
+  // Reference from the three grids of the finer run (14, 28, 56).
+  const double d1 = r2.grids[1].IS - r2.grids[0].IS, d2 = r2.grids[2].IS - r2.grids[1].IS, p = std::log2(d1 / d2);
+  const double ref = r2.grids[2].IS + d2 / (std::pow(2.0, p) - 1.0);
+  std::printf("accuracy 1 %%: grid %zu, IS %.6f (error %.3g %%); 0.4 %%: grid %zu, IS %.6f (error %.3g %%); reference %.6f\n",
+              r.grids.back().resolution, r.IS_steady, 100 * std::abs(r.IS_steady - ref) / ref, r2.grids.back().resolution,
+              r2.IS_steady, 100 * std::abs(r2.IS_steady - ref) / ref, ref);
+  EXPECT_LE(r.IS_error, 0.01 * r.IS_steady);
+  EXPECT_LT(std::abs(r.IS_steady - ref), 0.01 * ref);
+  EXPECT_LE(r2.IS_error, 0.004 * r2.IS_steady);
+  EXPECT_LT(std::abs(r2.IS_steady - ref), 0.004 * ref);
+  EXPECT_GT(r2.grids.back().resolution, r.grids.back().resolution);  // tighter accuracy, finer grid
+  EXPECT_EQ(L2->problem->resolution(), r2.grids.back().resolution);  // the writers see the chosen grid
+}
+
+TEST(GridSequencing, ExtremesReachTheNewtonPathWithoutTimeIntegration) {
+  // Size ratio 0.2 and 0.9 (rheology-size, layer Pe up to ~1e4) and density ratio 20: the
+  // steady state comes from Newton on every grid; no fallback to the time path, and the root is
+  // bounded and conservative. The path is asserted, not the time (validation/tumbler/NOTES.md).
+  for (const auto& extra : std::vector<std::string>{"species2.d=0.6e-3", "species2.d=2.7e-3", "species1.rho=395"}) {
+    auto L = load_main({extra});
+    const auto r = run_continuum(*L->problem, L->numerics);
+    std::printf("%s: %s\n", extra.c_str(), r.path.c_str());
+    ASSERT_TRUE(r.newton.converged) << extra << ": " << r.newton.message;
+    EXPECT_EQ(r.path.rfind("grid sequencing", 0), 0u) << r.path;
+    EXPECT_EQ(r.path.find("time integration to steady state"), std::string::npos) << r.path;
+    EXPECT_LT(r.mass_error, 1e-12);
+    EXPECT_GE(r.c_min, -1e-12);
+    EXPECT_LE(r.c_max, 1.0 + 1e-12);
+  }
+}
+
+TEST(GridSequencing, ContinuationFromANeighbourGivesTheIndependentRoot) {
+  // Newton on 12 RPM started from the 10 RPM root, against 12 RPM on its own.
+  auto L10 = load_main({"flow.rpm=10"});
+  const auto r10 = run_continuum(*L10->problem, L10->numerics);
+  auto L = load_main({});
+  const auto alone = run_continuum(*L->problem, L->numerics);
+  auto Lc = load_main({});
+  const auto cont = run_continuum(*Lc->problem, Lc->numerics, false, r10.c_final);
+  ASSERT_TRUE(cont.newton.converged);
+  EXPECT_NE(cont.path.find("continuation"), std::string::npos) << cont.path;
+  EXPECT_NEAR(cont.IS_steady, alone.IS_steady, L->numerics.steady_tol);
+  EXPECT_EQ(cont.t_steady, alone.t_steady);  // t_steady comes from the same companion run
+}
+
+}  // namespace
