@@ -1,0 +1,152 @@
+// Speed-accuracy benchmark of the continuum solver (issue 14; not a test). In one process:
+//  1. A/B alternation on the main job (cases/tumbler.toml, rheology): A = the old path
+//     (numerics.grid_sequencing = false: one-revolution warm-up on the case's grid), B = the
+//     default (grid sequencing); CPU and wall of run_continuum alone, min/median/max.
+//  2. Cost against IS error: the tumbler on grids M = 14 .. 112 (B) and 14 .. 56 (A), and with
+//     numerics.accuracy; the shear cell (constant closure, exact logistic profile, Pe = 20) on
+//     25 .. 800 cells. Errors against the tumbler's three-grid extrapolation (28/56/112) and the
+//     shear cell's exact IS.
+// Writes <out>.csv and <out>.png (CPU time against relative IS error, log-log, default marked).
+// Run: ./build/validation/tumbler/speed_accuracy_tumbler validation/tumbler/speed_accuracy [repeats]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "continuum/continuum_case.hpp"
+#include "continuum/runner.hpp"
+#include "core/case_paths.hpp"
+#include "io/png_image.hpp"
+#include "measure/intensity.hpp"
+
+using namespace segflow;
+
+namespace {
+
+double cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Run {
+  double cpu = 0, wall = 0, IS = 0;
+  std::size_t grid = 0;
+  std::string path;
+};
+
+const char* kShearCell =
+    "[geometry]\nkind = \"shear_cell\"\nheight = 0.135\n[closure]\nmodel = \"constant\"\nw_s = 0.001\n"
+    "[diffusion]\nmodel = \"constant\"\nD = 6.75e-6\n[mixture]\nc0 = 0.3\n[output]\nboxes = 20\n";
+
+Run run(const std::string& case_name, const std::vector<std::string>& sets) {
+  std::vector<Override> o;
+  for (const auto& s : sets) o.push_back(parse_override(s));
+  auto L = load_continuum_case(case_name == "shear_cell" ? RawCase::from_string(kShearCell, "shear_cell_exact")
+                                                         : RawCase::from_file(resolve_case_path(case_name)),
+                               o);
+  const double c0 = cpu_s();
+  const auto w0 = std::chrono::steady_clock::now();
+  const ContinuumResult r = run_continuum_case(*L);
+  Run x;
+  x.cpu = cpu_s() - c0;
+  x.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  x.IS = r.IS_steady;
+  x.grid = L->problem->resolution();
+  x.path = r.path;
+  return x;
+}
+
+std::string stats(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  char b[96];
+  std::snprintf(b, sizeof b, "%.4f / %.4f / %.4f", v.front(), v[v.size() / 2], v.back());
+  return b;
+}
+
+// The shear cell's exact steady IS: D c' = w c (1 - c), Pe = wH/D = 20, c0 = 0.3, 20 boxes.
+double shear_exact_IS() {
+  const double H = 0.135, k = 20.0 / H, c0 = 0.3;
+  auto F = [&](double y, double y0) {
+    const double z = k * (y - y0);
+    return (z > 0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z))) / k;
+  };
+  double lo = -10 * H, hi = 11 * H, y0 = 0;
+  for (int it = 0; it < 200; ++it) {
+    y0 = 0.5 * (lo + hi);
+    ((F(H, y0) - F(0, y0)) / H > c0 ? lo : hi) = y0;
+  }
+  std::vector<double> boxes(20);
+  for (int b = 0; b < 20; ++b) boxes[b] = (F((b + 1) * H / 20, y0) - F(b * H / 20, y0)) / (H / 20);
+  return intensity_of_segregation(boxes).IS;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string out = argc > 1 ? argv[1] : "speed_accuracy";
+  const int repeats = argc > 2 ? std::max(3, std::atoi(argv[2])) : 5;
+  // 1. A/B on the main job.
+  std::vector<double> cpuA, wallA, cpuB, wallB;
+  Run a, b;
+  for (int k = 0; k < repeats; ++k) {
+    a = run("tumbler", {"numerics.grid_sequencing=false"});
+    b = run("tumbler", {});
+    cpuA.push_back(a.cpu), wallA.push_back(a.wall), cpuB.push_back(b.cpu), wallB.push_back(b.wall);
+  }
+  std::vector<double> ratio;
+  for (int k = 0; k < repeats; ++k) ratio.push_back(cpuB[k] / cpuA[k]);
+  std::printf("main job, %d alternating runs each, min / median / max (s):\n", repeats);
+  std::printf("  A old path    CPU %s  wall %s  IS %.10f\n", stats(cpuA).c_str(), stats(wallA).c_str(), a.IS);
+  std::printf("  B sequencing  CPU %s  wall %s  IS %.10f\n", stats(cpuB).c_str(), stats(wallB).c_str(), b.IS);
+  std::printf("  CPU ratio B/A %s\n", stats(ratio).c_str());
+
+  // 2. Cost against error. Tumbler reference: extrapolation of 28/56/112 with their order.
+  std::vector<std::pair<std::string, std::vector<std::string>>> tumbler_runs;
+  for (int M : {14, 28, 56, 112}) tumbler_runs.push_back({"B grid " + std::to_string(M), {"numerics.cells_across=" + std::to_string(M)}});
+  for (int M : {14, 28, 56})
+    tumbler_runs.push_back({"A grid " + std::to_string(M), {"numerics.cells_across=" + std::to_string(M), "numerics.grid_sequencing=false"}});
+  for (const char* acc : {"0.01", "0.003", "0.001", "0.0005"}) tumbler_runs.push_back({std::string("B accuracy ") + acc, {std::string("numerics.accuracy=") + acc}});
+  std::vector<std::pair<std::string, Run>> T;
+  for (const auto& [label, sets] : tumbler_runs) {
+    T.push_back({label, run("tumbler", sets)});
+    std::fprintf(stderr, "%s: CPU %.3f s\n", label.c_str(), T.back().second.cpu);
+  }
+  const double I28 = T[1].second.IS, I56 = T[2].second.IS, I112 = T[3].second.IS;
+  const double p = std::log2((I56 - I28) / (I112 - I56)), ref = I112 + (I112 - I56) / (std::pow(2.0, p) - 1.0);
+  std::vector<std::pair<std::string, Run>> S;
+  const double exact = shear_exact_IS();
+  for (int n : {25, 50, 100, 200, 400, 800})
+    S.push_back({"B cells " + std::to_string(n), run("shear_cell", {"numerics.cells=" + std::to_string(n)})});
+  std::ofstream csv(out + ".csv");
+  csv << "# tumbler reference IS " << ref << " (order " << p << " from grids 28/56/112); shear cell exact IS " << exact << "\n";
+  csv << "geometry,run,grid,cpu_s,wall_s,IS,relative_error,path\n";
+  PlotSeries tb{{}, {}, {0.1, 0.3, 0.7}, "tumbler, grid sequencing (M = 14..112)", true};
+  PlotSeries ta{{}, {}, {0.7, 0.3, 0.1}, "tumbler, old path (warm-up; M = 14..56)", true};
+  PlotSeries tacc{{}, {}, {0.2, 0.6, 0.2}, "tumbler, numerics.accuracy 1e-2..5e-4", true};
+  PlotSeries sh{{}, {}, {0.5, 0.2, 0.6}, "shear cell (exact IS), 25..800 cells", true};
+  PlotSeries def{{}, {}, {0.0, 0.0, 0.0}, "default main job (28 tubes)", true};
+  for (const auto& [label, r] : T) {
+    const double e = std::abs(r.IS - ref) / ref;
+    csv << "tumbler," << label << "," << r.grid << "," << r.cpu << "," << r.wall << "," << r.IS << "," << e << ",\"" << r.path << "\"\n";
+    PlotSeries& s = label[0] == 'A' ? ta : (label.find("accuracy") != std::string::npos ? tacc : tb);
+    s.x.push_back(e), s.y.push_back(r.cpu);
+  }
+  def.x = {std::abs(b.IS - ref) / ref};
+  std::vector<double> sorted = cpuB;
+  std::sort(sorted.begin(), sorted.end());
+  def.y = {sorted[sorted.size() / 2]};
+  for (const auto& [label, r] : S) {
+    const double e = std::abs(r.IS - exact) / exact;
+    csv << "shear_cell," << label << "," << r.grid << "," << r.cpu << "," << r.wall << "," << r.IS << "," << e << ",\"" << r.path << "\"\n";
+    sh.x.push_back(e), sh.y.push_back(r.cpu);
+  }
+  save_line_plot(out + ".png", {tb, ta, tacc, sh, def}, "relative error of the steady IS", "CPU time of the solve (s)",
+                 "segflow continuum: cost against accuracy", true, true);
+  std::printf("tumbler reference IS %.6f (order %.2f); wrote %s.csv and %s.png\n", ref, p, out.c_str(), out.c_str());
+  return 0;
+}
