@@ -35,7 +35,7 @@ GranularModel ContactTranslation::pair(const Material& a, const Material& b) con
   std::ostringstream os;
   os.precision(10);
   // Tsuji damping with e = 1 is no damping; LAMMPS needs e > 0.
-  os << "hertz/material " << E << " " << std::max(g.restitution, 1e-3) << " " << nu << " tangential mindlin NULL 0.0 "
+  os << "hertz/material " << E << " " << std::max(g.restitution, 1e-3) << " " << nu << " tangential mindlin/force NULL 0.0 "
      << pm.mu << " damping tsuji";
   g.args = os.str();
   return g;
@@ -60,8 +60,9 @@ ContactTranslation translate_contact(const Case& c, double v_char) {
     c.fail("dem.normal_law", "no LAMMPS counterpart for normal law '" + t.normal_law + "'; exportable: hertz, thornton");
   }
   if (t.tangential_law == "walton_braun")
-    t.notes.push_back("tangential law walton_braun (incremental, k_t = 8 G* a, Coulomb cap): LAMMPS tangential mindlin "
-                      "with k_t = NULL (8 G* a) and no tangential damping, the same law");
+    t.notes.push_back("tangential law walton_braun (incremental force history, k_t = 8 G* a, Coulomb cap): LAMMPS "
+                      "tangential mindlin/force (the force-history form) with k_t = NULL (8 G* a) and no tangential "
+                      "damping, the same law");
   else
     c.fail("dem.tangential_law", "no LAMMPS counterpart for tangential law '" + t.tangential_law + "'; exportable: walton_braun");
   if (t.bridge_law != "none")

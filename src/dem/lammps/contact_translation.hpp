@@ -1,5 +1,5 @@
 // segflow's contact laws in LAMMPS terms (`pair_style granular`, LAMMPS 2022 syntax):
-//   hertz/material E e nu tangential mindlin NULL x_gt mu damping tsuji
+//   hertz/material E e nu tangential mindlin/force NULL x_gt mu damping tsuji
 // E and nu are chosen per pair of materials so that LAMMPS' effective moduli equal segflow's E*
 // and G* (combine() in contact_law.hpp). What LAMMPS lacks is substituted and said in `notes`:
 // Thornton's elastic-perfectly-plastic law becomes Hertz with Tsuji damping at the restitution
