@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "dem/contact/hertz_damped.hpp"
 #include "dem/impact.hpp"
 
 namespace segflow::dem::lammps {
@@ -35,7 +36,7 @@ GranularModel ContactTranslation::pair(const Material& a, const Material& b) con
   std::ostringstream os;
   os.precision(10);
   // Tsuji damping with e = 1 is no damping; LAMMPS needs e > 0.
-  os << "hertz/material " << E << " " << std::max(g.restitution, 1e-3) << " " << nu << " tangential mindlin/force NULL 0.0 "
+  os << "hertz/material " << E << " " << std::max(g.restitution, 1e-3) << " " << nu << " tangential mindlin/force NULL " << tangential_damping << " "
      << pm.mu << " damping tsuji";
   g.args = os.str();
   return g;
@@ -56,13 +57,24 @@ ContactTranslation translate_contact(const Case& c, double v_char) {
           "Hertz with Tsuji viscous damping at the restitution Thornton's law gives for a head-on impact at v_char = "
        << v_char << " m/s (slower impacts dissipate less than Thornton, faster ones more)";
     t.notes.push_back(os.str());
+  } else if (t.normal_law == "hertz_damped") {
+    // The same Tsuji form; LAMMPS 20220106 computes A(e) from Tsuji's polynomial, so the e it is
+    // given is the one whose polynomial A equals the A this run uses (hertz_damped.hpp).
+    const double e = c.real("contact.restitution");
+    t.restitution = c.real("contact.alpha_from") == 0.0 ? lammps_restitution_for(e) : e;
+    t.tangential_damping = c.real("contact.tangential_damping");
+    std::ostringstream os;
+    os.precision(6);
+    os << "normal law hertz_damped (e = " << e << "): LAMMPS hertz/material ... damping tsuji, the same law; LAMMPS is given e = "
+       << t.restitution << " so that its polynomial A(e) is the A segflow runs";
+    t.notes.push_back(os.str());
   } else {
-    c.fail("dem.normal_law", "no LAMMPS counterpart for normal law '" + t.normal_law + "'; exportable: hertz, thornton");
+    c.fail("dem.normal_law", "no LAMMPS counterpart for normal law '" + t.normal_law + "'; exportable: hertz, hertz_damped, thornton");
   }
   if (t.tangential_law == "walton_braun")
     t.notes.push_back("tangential law walton_braun (incremental force history, k_t = 8 G* a, Coulomb cap): LAMMPS "
-                      "tangential mindlin/force (the force-history form) with k_t = NULL (8 G* a) and no tangential "
-                      "damping, the same law");
+                      "tangential mindlin/force (the force-history form) with k_t = NULL (8 G* a) and x_gamma,t = the "
+                      "normal law's tangential damping (0 unless hertz_damped sets it), the same law");
   else
     c.fail("dem.tangential_law", "no LAMMPS counterpart for tangential law '" + t.tangential_law + "'; exportable: walton_braun");
   if (t.bridge_law != "none")

@@ -25,6 +25,7 @@ struct ContactTranslation {
   GranularModel pair(const Material& a, const Material& b) const;
   std::string normal_law, tangential_law, bridge_law;
   double v_char = 1.0, restitution = -1.0;  // restitution < 0: from the normal law
+  double tangential_damping = 0.0;          // LAMMPS x_gamma,t (eta_t / eta_n)
 };
 
 // Reads [dem] of a DEM case; throws InputError for a law with no LAMMPS counterpart or substitute.
