@@ -221,8 +221,10 @@ SweepTable run_sweep_mpi(const std::string& case_path, const std::vector<Overrid
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  // Four units per rank at least: point costs differ by 10x, and whole lines are kept when they suffice.
-  Job job{case_path, base, rule, jobs, sweep_units(axes, 4 * static_cast<std::size_t>(ranks))};
+  // Whole lines: the serial sweep continues each point from its neighbour along the last axis
+  // (sweep_chains), so a unit must be a whole chain for the CSV to be the serial one digit for
+  // digit. Balance is over lines, handed out on demand (as the threaded sweep's chains).
+  Job job{case_path, base, rule, jobs, sweep_units(axes, 1)};
   SweepTable t;
   t.axes = axes;
   t.ranks = ranks;
