@@ -25,7 +25,7 @@ class RheologyFamilyClosure final : public Closure {
       terms_.push_back("density: Eq. 4-9" + std::string(wet.active() ? "/7-9" : "") + ", because the densities differ: " + density_->summary());
     }
     if (m_.differs_in_size()) {
-      size_.emplace(m_, ctx.rheology, p["A"], p["C"], p["phi0"], wet);
+      size_.emplace(m_, ctx.rheology, RheologySizeTerm::Constants::from(p), wet);
       terms_.push_back("size: Eq. 6-9, because the sizes differ: " + size_->summary());
     }
     if (density_ && size_) terms_.push_back("sum: w_s = w_density + w_size (fluxes add)");
@@ -61,7 +61,7 @@ class RheologyFamilyClosure final : public Closure {
 const ClosureRegistry::Registration registration({
     "rheology",
     "rheology family: density and/or size terms plus the wet correction, as the mixture requires",
-    "w_s = [rho differs] w_density(Eq. 4-9/7-9) + [d differs] w_size(Eq. 6-9), z -> z_adj when wet (Eq. 7-10)",
+    "w_s = [rho differs] w_density(Eq. 4-9/7-9) + [d differs] w_size(Eq. 6-9, net passage), z -> z_adj when wet (Eq. 7-10)",
     "Eq. 4-9, 6-9, 7-9, 7-10",
     "plane shear or thin flowing layers, I in [0.1, 1.4]; each term within its own regime (see terms)",
     {{"beta", "-", 1.0, 0.0, 100.0, "density term: drag parameter beta (beta_dry when wet)", true},
@@ -70,7 +70,8 @@ const ClosureRegistry::Registration registration({
      {"alpha", "-", 10.0, 0.0, 1000.0, "wet: F_z = alpha pi d^2 P / 4", true},
      {"A", "-", 2.6, 0.0, 100.0, "size term: Stokes drag correction", true},
      {"C", "-", 2.7, 1.0, 10.0, "size term: hole size / mean radial separation", true},
-     {"phi0", "-", 0.74, 0.5, 1.0, "size term: maximum packing fraction", false}},
+     {"phi0", "-", 0.74, 0.5, 1.0, "size term: maximum packing fraction", false},
+     {"lambda_power", "-", 2.0, 0.0, 4.0, "size term: exponent m of (1/lambda)^m (Eq. 6-7/6-9 print 2)", false}},
     [](const ParamValues& p, const ClosureContext& ctx) -> std::unique_ptr<Closure> {
       return std::make_unique<RheologyFamilyClosure>(p, ctx);
     }});

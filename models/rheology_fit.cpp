@@ -14,6 +14,7 @@
 #include "core/case.hpp"
 #include "models/closure.hpp"
 #include "models/rheology_functions.hpp"
+#include "models/rheology_terms.hpp"
 
 namespace segflow {
 namespace {
@@ -203,6 +204,7 @@ FitResult solve(const Problem& given, const FitOptions& opt) {
     Eigen::VectorXd g(p.size());
     return model(I, p, g);
   };
+  for (double x : pr.x) res.fitted.push_back(res.curve(x));
   return res;
 }
 
@@ -556,6 +558,95 @@ FitResult fit_density_prefactor(const RheologyData& data, const ParamValues& rhe
   return res;
 }
 
+FitResult fit_size_term(const RheologyData& data, const ParamValues& rheology, const FitOptions& opt,
+                        const ParamValues& size_fixed) {
+  const RheologyFunctions rf(rheology);
+  auto fixed_or = [&](const char* n, double dflt) {
+    return opt.fixed.has(n) ? opt.fixed[n] : size_fixed.has(n) ? size_fixed[n] : dflt;
+  };
+  const double phi0 = fixed_or("phi0", 0.74), m = fixed_or("lambda_power", 0.0);
+  struct Pt {
+    double I, r, s;  // s = sqrt(g d)
+  };
+  std::vector<Pt> pts;
+  Problem pr;
+  for (const auto& p : data.points) {
+    if (!std::isfinite(p.w_size) || !std::isfinite(p.I)) continue;
+    if (!std::isfinite(p.size_ratio) || !(p.size_ratio > 0) || p.size_ratio > 1)
+      throw InputError(p.source + ": size intruders need a size ratio d_intruder/d_bulk in (0, 1], got " +
+                       num(p.size_ratio));
+    if (!std::isfinite(p.d) || !(p.d > 0)) throw InputError(p.source + ": the bulk diameter d (m) is missing");
+    if (!std::isfinite(p.w_size_err) || !(p.w_size_err > 0))
+      throw InputError(p.source + ": the size-intruder velocity needs a standard error > 0");
+    const double g = std::isfinite(p.g_n) ? p.g_n : kDefaultG;
+    pts.push_back({p.I, p.size_ratio, std::sqrt(g * p.d)});
+    pr.x.push_back(static_cast<double>(pts.size() - 1));  // x is the point's index
+    pr.y.push_back(p.w_size);
+    pr.sigma.push_back(p.w_size_err);
+    pr.x_sigma.push_back(kNaN);
+  }
+  pr.function = "size";
+  pr.equation = "w_size = sqrt(g_n d) A lambda^-m r^2 z(I) I sqrt(T_bar(I)) [exp(-(r/L)^2) - exp(-(1/L)^2)], "
+                "L = (C phi0/phi(I))^(1/3) - 1, lambda = (phi0/phi(I))^(1/3) - 1";
+  pr.names = {"A", "C", "phi0", "lambda_power"};
+  pr.p0.resize(4);
+  pr.p0 << 1.0, fixed_or("C", 2.7), phi0, m;
+  pr.free = {!opt.fixed.has("A"), !opt.fixed.has("C"), false, false};
+  if (opt.fixed.has("A")) pr.p0[0] = opt.fixed["A"];
+  auto shape = [rf, pts](int i, const Eigen::VectorXd& p) {  // w_size / A
+    const Pt& q = pts[i];
+    const RheologySizeTerm::Constants k{1.0, p[1], p[2], p[3]};
+    return q.s * q.r * q.r * rf.z_times_I(q.I) * std::sqrt(rf.T_bar(q.I)) *
+           RheologySizeTerm::passage_factor(q.r, rf.phi(q.I), k);
+  };
+  pr.model = [shape](double x, const Eigen::VectorXd& p, Eigen::VectorXd& g) {
+    const int i = static_cast<int>(x);
+    const double base = shape(i, p);
+    g[0] = base;
+    Eigen::VectorXd q = p;
+    const double h = 1e-6 * std::max(1.0, std::abs(p[1]));
+    q[1] = p[1] + h;
+    const double up = shape(i, q);
+    q[1] = p[1] - h;
+    g[1] = p[0] * (up - shape(i, q)) / (2 * h);
+    return p[0] * base;
+  };
+  Column c;
+  c.I = pr.x;
+  require_points(c, pr);
+  // Linear in A: the weighted slope through the origin at the start C starts LM at the optimum.
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double X = shape(static_cast<int>(i), pr.p0), w = 1.0 / (pr.sigma[i] * pr.sigma[i]);
+    sxy += w * X * pr.y[i];
+    sxx += w * X * X;
+  }
+  if (pr.free[0]) {
+    if (!(sxy > 0)) throw InputError("size fit: the size intruders do not sink on the whole: no positive A");
+    pr.p0[0] = sxy / sxx;
+  }
+  FitResult res = solve(pr, opt);
+  res.I.clear();
+  double I_mean = 0;
+  for (const auto& q : pts) {
+    res.I.push_back(q.I);
+    res.r.push_back(q.r);
+    I_mean += q.I / pts.size();
+  }
+  res.I_err.assign(pts.size(), kNaN);
+  res.plot_I = I_mean;
+  const Eigen::VectorXd p = Eigen::Vector4d(res.value("A"), res.value("C"), phi0, m);
+  const double s_mean = pts.front().s;
+  res.curve = [rf, p, I_mean, s_mean](double r) {
+    const RheologySizeTerm::Constants k{p[0], p[1], p[2], p[3]};
+    return s_mean * k.A * r * r * rf.z_times_I(I_mean) * std::sqrt(rf.T_bar(I_mean)) *
+           RheologySizeTerm::passage_factor(r, rf.phi(I_mean), k);
+  };
+  res.equation += " (z, phi, T_bar from [rheology]: z_c = " + num(rf.z_c()) + ", phi_max = " + num(rf.phi_max()) +
+                  "; SEs exclude their uncertainty)";
+  return res;
+}
+
 // ---------------------------------------------------------------------------------------------
 // CSV input.
 
@@ -591,7 +682,8 @@ const std::map<std::string, double RheologyPoint::*>& csv_columns() {
       {"T_bar", &RheologyPoint::T_bar},  {"T_bar_err", &RheologyPoint::T_bar_err},
       {"w_s", &RheologyPoint::w_s},      {"w_s_err", &RheologyPoint::w_s_err},
       {"d", &RheologyPoint::d},          {"rho_ratio", &RheologyPoint::rho_ratio},
-      {"g_n", &RheologyPoint::g_n}};
+      {"g_n", &RheologyPoint::g_n},      {"w_size", &RheologyPoint::w_size},
+      {"w_size_err", &RheologyPoint::w_size_err}, {"size_ratio", &RheologyPoint::size_ratio}};
   return m;
 }
 
@@ -605,6 +697,7 @@ RheologyData read_rheology_csv(const std::string& path) {
   int lineno = 0;
   std::vector<double RheologyPoint::*> target;  // per column; nullptr = ignored
   std::vector<std::string> header;
+  int source_col = -1;
   bool have_header = false;
   while (std::getline(f, line)) {
     ++lineno;
@@ -622,7 +715,8 @@ RheologyData read_rheology_csv(const std::string& path) {
           throw InputError(where + ": column '" + h + "' appears twice in the header");
         auto it = csv_columns().find(h);
         target.push_back(it == csv_columns().end() ? nullptr : it->second);
-        if (it == csv_columns().end()) ignored.push_back(h);
+        if (h == "source") source_col = static_cast<int>(target.size()) - 1;  // text: where the point came from
+        else if (it == csv_columns().end()) ignored.push_back(h);
       }
       if (std::find(cells.begin(), cells.end(), "I") == cells.end())
         throw InputError(where + ": the header has no column 'I' (expected a header row naming the columns, e.g. "
@@ -644,6 +738,7 @@ RheologyData read_rheology_csv(const std::string& path) {
     RheologyPoint p;
     p.source = where;
     for (std::size_t k = 0; k < cells.size(); ++k) {
+      if (static_cast<int>(k) == source_col) p.source = where + " (" + cells[k] + ")";
       if (!target[k]) continue;
       const std::string& s = cells[k];
       if (s.empty() || s == "nan" || s == "NaN") continue;
@@ -750,6 +845,31 @@ double case_real(const RawCase& raw, const std::string& key, const std::string& 
   throw InputError(file + ": stored case key " + key + " is not a number");
 }
 
+// Size intruders of the bulk's density: the fixed-window slope (unbiased when diffusion dominates;
+// validation/fit/size_intruder_check.md §2), else the in-core-track one. Under modified gravity
+// they feel their weight, so even r = 1 sinks: such runs measure weight, not size, and stay out.
+void read_size_velocity(const Hdf5Reader& h, const RawCase& raw, const std::string& path, double d_ratio,
+                        RheologyPoint& p, std::vector<std::string>& warnings) {
+  auto g = raw.entries().find("shear.gravity");
+  const bool full = g != raw.entries().end() && std::holds_alternative<std::string>(g->second.value) &&
+                    std::get<std::string>(g->second.value) == "full";
+  if (!full) {
+    warnings.push_back(path + ": size intruders under modified gravity feel their weight (r = 1 sinks too): the run "
+                              "stays out of the size fit; use shear.gravity = \"full\"");
+    return;
+  }
+  for (const char* obj : {"/shear_cell/intruders/window_slopes", "/shear_cell/intruders/slopes"}) {
+    if (!h.exists(obj)) continue;
+    const double ws = h.attr(obj, "mean"), se = h.attr(obj, "se");
+    if (!std::isfinite(ws) || !std::isfinite(se) || !(se > 0)) continue;
+    p.w_size = -ws;  // > 0 when the small ones sink
+    p.w_size_err = se;
+    p.size_ratio = d_ratio;
+    return;
+  }
+  warnings.push_back(path + ": no size-intruder velocity with an error: the point stays out of the size fit");
+}
+
 }  // namespace
 
 RheologyData read_shear_cell_hdf5(const std::vector<std::string>& paths, const DemReadOptions& opt) {
@@ -790,8 +910,12 @@ RheologyData read_shear_cell_hdf5(const std::vector<std::string>& paths, const D
                        " Pa must both be > 0 to form I");
     // Constant pressure: a core pressure far from the set one means the lid lost contact (the bed
     // dilated): not the steady confined flow the rheology describes.
+    // (Under full gravity the core also carries the bed's weight, so there the check does not apply.)
     auto bc = raw.entries().find("shear.boundary");
-    if (bc != raw.entries().end() && std::holds_alternative<std::string>(bc->second.value) &&
+    auto gr = raw.entries().find("shear.gravity");
+    const bool full_gravity = gr != raw.entries().end() && std::holds_alternative<std::string>(gr->second.value) &&
+                              std::get<std::string>(gr->second.value) == "full";
+    if (!full_gravity && bc != raw.entries().end() && std::holds_alternative<std::string>(bc->second.value) &&
         std::get<std::string>(bc->second.value) == "pressure") {
       const double P_set = case_real(raw, "shear.pressure", path, false);
       if (std::isfinite(P_set) && std::abs(P.mean - P_set) > 0.1 * P_set)
@@ -799,6 +923,11 @@ RheologyData read_shear_cell_hdf5(const std::vector<std::string>& paths, const D
                                 num(P_set) + " Pa: not a confined steady flow (consider leaving this run out)");
     }
     RheologyPoint p;
+    if (!full_gravity && bc != raw.entries().end() && std::holds_alternative<std::string>(bc->second.value) &&
+        std::get<std::string>(bc->second.value) == "pressure") {
+      const double P_set = case_real(raw, "shear.pressure", path, false);
+      p.confined = !(std::isfinite(P_set) && std::abs(P.mean - P_set) > 0.1 * P_set);
+    }
     p.source = path;
     // As the scene's JSON: ratios of window means (less biased than means of noisy ratios).
     p.I = gd.mean * d * std::sqrt(rho_bulk / P.mean);
@@ -827,13 +956,39 @@ RheologyData read_shear_cell_hdf5(const std::vector<std::string>& paths, const D
         data.warnings.push_back(path + ": no intruder velocity with an error (" + slopes +
                                 " mean/se not finite): the point stays out of the k fit");
       }
+    } else if (n_intr > 0 && rho_intr == rho_bulk && d_ratio <= 1.0) {
+      read_size_velocity(h, raw, path, d_ratio, p, data.warnings);
     } else if (n_intr > 0 && d_ratio != 1.0) {
-      data.warnings.push_back(path + ": size intruders (d_ratio = " + num(d_ratio) +
-                              "): their velocity stays out of the density (k) fit");
+      data.warnings.push_back(path + ": intruders differ in size and density (d_ratio = " + num(d_ratio) +
+                              "): their velocity stays out of the k and size fits");
     }
     data.points.push_back(p);
   }
   return data;
+}
+
+std::string rheology_csv(const RheologyData& data, const std::vector<std::string>& header) {
+  std::vector<std::string> cols;
+  for (const auto& [name, member] : csv_columns())
+    for (const auto& p : data.points)
+      if (std::isfinite(p.*member)) {
+        cols.push_back(name);
+        break;
+      }
+  std::string s;
+  for (const auto& h : header) s += "# " + h + "\n";
+  for (std::size_t k = 0; k < cols.size(); ++k) s += (k ? "," : "") + cols[k];
+  s += ",source\n";
+  for (const auto& p : data.points) {
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      const double v = p.*csv_columns().at(cols[k]);
+      char b[40];
+      std::snprintf(b, sizeof b, "%.17g", v);
+      s += (k ? "," : "") + (std::isfinite(v) ? std::string(b) : std::string("nan"));
+    }
+    s += "," + p.source + "\n";
+  }
+  return s;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -938,7 +1093,9 @@ nlohmann::json fit_json(const FitResult& f) {
                     {"I_err", f.I_err.empty() ? nlohmann::json(nullptr) : jnum(f.I_err[i])},
                     {"y", f.y[i]},
                     {"y_err", f.y_err.empty() ? nlohmann::json(nullptr) : jnum(f.y_err[i])},
-                    {"fitted", jnum(f.curve(f.I[i]))}});
+                    {"fitted", jnum(f.fitted.size() == f.I.size() ? f.fitted[i] : f.curve(f.I[i]))}});
+  if (!f.r.empty())
+    for (std::size_t i = 0; i < f.r.size(); ++i) data[i]["r"] = f.r[i];
   j["warnings"] = f.warnings;
   return j;
 }

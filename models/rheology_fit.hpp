@@ -23,11 +23,16 @@ struct RheologyPoint {
   double phi = kNone, phi_err = kNone;
   double z = kNone, z_err = kNone;
   double T_bar = kNone, T_bar_err = kNone;  // T / (d gamma_dot)^2
-  double w_s = kNone, w_s_err = kNone;      // |intruder segregation velocity|, m/s
+  double w_s = kNone, w_s_err = kNone;      // |intruder segregation velocity|, m/s (density intruders)
+  // Size intruders of the bulk's density: their sinking velocity (m/s, > 0 when the small ones
+  // sink; signed, so an r = 1 control reads about 0) and size ratio d_intruder/d_bulk <= 1.
+  double w_size = kNone, w_size_err = kNone;
+  double size_ratio = kNone;
   double d = kNone;                         // bulk diameter, m (for w_s)
   double rho_ratio = kNone;                 // rho_heavy / rho_light, intruder vs bulk (> 1)
   double g_n = kNone;                       // m/s^2
   std::string source;                       // "file:line" (CSV) or "file" (HDF5), for messages
+  bool confined = true;                     // false: a CP run whose core pressure is > 10 % off the set one
 };
 
 struct RheologyData {
@@ -36,7 +41,8 @@ struct RheologyData {
 };
 
 // CSV with a header row naming the columns (I, I_err, phi, phi_err, z, z_err, T_bar, T_bar_err,
-// w_s, w_s_err, d, rho_ratio, g_n; others are ignored, with a warning). '#' starts a comment
+// w_s, w_s_err, d, rho_ratio, g_n, w_size, w_size_err, size_ratio, and a text column `source`;
+// others are ignored, with a warning). '#' starts a comment
 // line; an empty field or "nan" means not measured. InputError names file:line and the column.
 RheologyData read_rheology_csv(const std::string& path);
 
@@ -50,6 +56,9 @@ struct DemReadOptions {
 };
 // One point per file; notes (e.g. a run without usable intruder velocity) go to warnings.
 RheologyData read_shear_cell_hdf5(const std::vector<std::string>& paths, const DemReadOptions& opt = {});
+// The points as a CSV that read_rheology_csv reads back (the measured columns only), with
+// `header` lines written as '#' comments (provenance).
+std::string rheology_csv(const RheologyData& data, const std::vector<std::string>& header);
 
 struct FitParameter {
   std::string name;
@@ -71,7 +80,10 @@ struct FitResult {
   double chi2 = 0.0;      // sum of weighted squared residuals (unweighted: residual sum of squares)
   double reduced_chi2 = std::numeric_limits<double>::quiet_NaN();  // chi2 / dof
   std::vector<double> I, y, y_err, I_err;  // the data used
-  std::function<double(double)> curve;     // the fitted function of I
+  std::function<double(double)> curve;     // the fitted function of I (size fit: of r, at plot_I)
+  std::vector<double> r;                   // size fit: the size ratio of each point
+  std::vector<double> fitted;              // the model at each point
+  double plot_I = std::numeric_limits<double>::quiet_NaN();  // size fit: I of `curve`
   std::vector<std::string> warnings;
   const FitParameter& param(const std::string& name) const;
   double value(const std::string& name) const { return param(name).value; }
@@ -103,6 +115,14 @@ FitResult fit_temperature(const RheologyData& data, const FitOptions& opt);
 // central differences of the k estimate in the z parameters), so that SE covers both sources.
 FitResult fit_density_prefactor(const RheologyData& data, const ParamValues& rheology, const FitOptions& opt,
                                 const FitResult* z_fit = nullptr);
+
+// Size intruders against the rheology-size term (src/physics.md §8 D1, models/rheology_terms.hpp):
+//   w_size = sqrt(g_n d) A lambda^-m r^2 z(I) I sqrt(T_bar(I)) [P(r) - P(1)],
+// with z, phi, T_bar from `rheology`; A and C are fitted (unless fixed: opt.fixed "A", "C"),
+// phi0 and m = lambda_power are fixed (opt.fixed or `size_fixed`). r = 1 controls enter with a
+// model value of 0, so they test the limit.
+FitResult fit_size_term(const RheologyData& data, const ParamValues& rheology, const FitOptions& opt,
+                        const ParamValues& size_fixed);
 
 // The fitted values merged over `fixed` and the [rheology] defaults: every [rheology] key.
 ParamValues merged_rheology(const std::vector<FitResult>& fits, const ParamValues& fixed);

@@ -18,7 +18,7 @@ namespace {
 class RheologySizeClosure final : public Closure {
  public:
   RheologySizeClosure(const ParamValues& p, const ClosureContext& ctx)
-      : m_(*ctx.mixture), term_(*ctx.mixture, ctx.rheology, p["A"], p["C"], p["phi0"], WetCorrection{}) {}
+      : m_(*ctx.mixture), term_(*ctx.mixture, ctx.rheology, RheologySizeTerm::Constants::from(p), WetCorrection{}) {}
   double w_s(const FlowState& s) const override { return term_.w_s(s); }
   bool has_dws_dc() const override { return true; }
   double dws_dc(const FlowState&) const override { return 0.0; }
@@ -39,13 +39,14 @@ class RheologySizeClosure final : public Closure {
 const ClosureRegistry::Registration registration({
     "rheology-size",
     "size segregation from the rheology: free fall limited by collisions, temperature and percolation (Liu & McCarthy 2018)",
-    "w_s = sqrt(g_n d_l) A (1/lambda)^2 r^2 z(I) sqrt(T_bar(I)) I exp(-(r/((C phi0/phi)^(1/3) - 1))^2), "
-    "lambda = (phi0/phi)^(1/3) - 1, d_l = d_large; z(I), phi(I), T_bar(I) from [rheology]",
-    "Eq. 6-5...6-9 (resolved, src/physics.md §3)",
+    "w_s = sqrt(g_n d_l) A (1/lambda)^m r^2 z(I) sqrt(T_bar(I)) I [exp(-(r/L)^2) - exp(-(1/L)^2)], "
+    "L = (C phi0/phi)^(1/3) - 1, lambda = (phi0/phi)^(1/3) - 1, d_l = d_large; z(I), phi(I), T_bar(I) from [rheology]",
+    "Eq. 6-5...6-9 (resolved, src/physics.md §3; net passage, §8 D1)",
     "plane shear of small spheres in large ones of equal density, r = d_small/d_large in [0.35, 0.75], I in [0.1, 1.4]",
     {{"A", "-", 2.6, 0.0, 100.0, "drag correction to Stokes' law (Ch. 6: 2.6)", true},
      {"C", "-", 2.7, 1.0, 10.0, "ratio of hole size to mean radial separation (Ch. 6: 2.7)", true},
-     {"phi0", "-", 0.74, 0.5, 1.0, "maximum packing fraction in lambda(phi) (Ch. 6: 0.74)", false}},
+     {"phi0", "-", 0.74, 0.5, 1.0, "maximum packing fraction in lambda(phi) (Ch. 6: 0.74)", false},
+     {"lambda_power", "-", 2.0, 0.0, 4.0, "exponent m of (1/lambda)^m (Eq. 6-7/6-9 print 2)", false}},
     [](const ParamValues& p, const ClosureContext& ctx) -> std::unique_ptr<Closure> {
       return std::make_unique<RheologySizeClosure>(p, ctx);
     }});

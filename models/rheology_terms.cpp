@@ -42,18 +42,18 @@ std::string RheologyDensityTerm::summary() const {
          ", beta = " + format_number(beta_total_) + ", k = " + format_number(k_);
 }
 
-RheologySizeTerm::RheologySizeTerm(const Mixture& m, const ParamValues& rheology, double A, double C, double phi0,
-                                   WetCorrection wet)
-    : m_(m), rf_(rheology), A_(A), C_(C), phi0_(phi0), wet_(wet) {}
+RheologySizeTerm::RheologySizeTerm(const Mixture& m, const ParamValues& rheology, Constants k, WetCorrection wet)
+    : m_(m), rf_(rheology), k_(k), wet_(wet) {}
 
-double RheologySizeTerm::percolation_probability(double I) const {
-  const double phi = rf_.phi(I);
-  const double lambda = mean_radial_separation(phi, phi0_);  // Eq. 6-6
-  const double hole = std::cbrt(C_ * phi0_ / phi) - 1.0;     // hole size, C lambda-like (Eq. 6-7)
-  if (!(lambda > 0.0)) return 0.0;  // phi >= phi0: no free volume to percolate through
-  const double r = m_.size_ratio();
-  return std::exp(-(r / hole) * (r / hole)) / (lambda * lambda);
+double RheologySizeTerm::passage_factor(double r, double phi, const Constants& k) {
+  const double lambda = mean_radial_separation(phi, k.phi0);  // Eq. 6-6
+  if (!(lambda > 0.0) || r >= 1.0) return 0.0;  // no free volume, or no smaller species
+  const double hole = std::cbrt(k.C * k.phi0 / phi) - 1.0;   // hole size (Eq. 6-7)
+  const double net = std::exp(-(r / hole) * (r / hole)) - std::exp(-1.0 / (hole * hole));
+  return net * std::pow(lambda, -k.lambda_power);
 }
+
+double RheologySizeTerm::passage_factor(double I) const { return passage_factor(m_.size_ratio(), rf_.phi(I), k_); }
 
 double RheologySizeTerm::w_s(const FlowState& s) const {
   const double sign = size_sign(m_);
@@ -64,7 +64,7 @@ double RheologySizeTerm::w_s(const FlowState& s) const {
   double zI = rf_.z_times_I(I);
   if (wet_.active()) zI = adjusted_coordination(zI, wet_.ratio(d, s.pressure));
   const double Zs_I = r * r * zI;  // Z_s = r^2 Z_bulk (Ch. 6)
-  return sign * std::sqrt(s.g_n * d) * A_ * percolation_probability(I) * Zs_I * std::sqrt(rf_.T_bar(I));  // Eq. 6-9
+  return sign * std::sqrt(s.g_n * d) * k_.A * passage_factor(I) * Zs_I * std::sqrt(rf_.T_bar(I));  // Eq. 6-9
 }
 
 void RheologySizeTerm::check(const FlowState& s, const std::string& model, std::vector<std::string>& out) const {
@@ -73,14 +73,15 @@ void RheologySizeTerm::check(const FlowState& s, const std::string& model, std::
   if (s.inertia > rf_.I_phi_floor())
     out.push_back(model + ": I beyond " + format_number(rf_.I_phi_floor()) + ", where phi(I) = phi_max - b I reaches " +
                   format_number(RheologyFunctions::phi_floor()) + "; phi is floored there");
-  if (rf_.phi(s.inertia) >= phi0_)
+  if (rf_.phi(s.inertia) >= k_.phi0)
     out.push_back(model + ": phi(I) >= phi0: no free volume, lambda <= 0");
   wet_.check(m_.d_large(), s.pressure, model, out);
 }
 
 std::string RheologySizeTerm::summary() const {
-  return "d_small/d_large = " + format_number(m_.size_ratio()) + ", A = " + format_number(A_) +
-         ", C = " + format_number(C_) + ", phi0 = " + format_number(phi0_);
+  return "d_small/d_large = " + format_number(m_.size_ratio()) + ", A = " + format_number(k_.A) +
+         ", C = " + format_number(k_.C) + ", phi0 = " + format_number(k_.phi0) +
+         ", lambda_power = " + format_number(k_.lambda_power);
 }
 
 }  // namespace segflow

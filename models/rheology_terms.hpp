@@ -51,24 +51,31 @@ class RheologyDensityTerm {
   double density_factor_;  // sign (rho - 1)/(k beta sqrt(rho))
 };
 
-// Size term, Eq. 6-5...6-9 in the resolved form of src/physics.md §3:
-//   w_s = +-sqrt(g_n d_l) A (1/lambda)^2 Z_s(I, r) sqrt(T_bar) I exp(-(r / ((C phi0/phi)^(1/3) - 1))^2),
-//   Z_s = r^2 z(I) (z -> z_adj when wet), lambda = (phi0/phi)^(1/3) - 1, phi = phi(I).
-// Zero for species of equal size: the mechanism needs a smaller species to percolate.
+// Size term, Eq. 6-5...6-9 with the r -> 1 limit of src/physics.md §8 D1 (see rheology_size.cpp):
+//   w_s = +-sqrt(g_n d_l) A lambda^-m Z_s(I, r) sqrt(T_bar) I [P(r) - P(1)],
+//   P(r) = exp(-(r / Lambda)^2), Lambda = (C phi0/phi)^(1/3) - 1 (hole size, Eq. 6-7),
+//   Z_s = r^2 z(I) (z -> z_adj when wet), lambda = (phi0/phi)^(1/3) - 1, phi = phi(I), m = lambda_power.
+// P(r) - P(1) is the net passage: a hole passes a small grain with P(r) and an equal one with
+// P(1); only the difference segregates, so the term vanishes continuously at r = 1.
 class RheologySizeTerm {
  public:
-  RheologySizeTerm(const Mixture& m, const ParamValues& rheology, double A, double C, double phi0,
-                   WetCorrection wet);
+  struct Constants {
+    double A = 2.6, C = 2.7, phi0 = 0.74, lambda_power = 2.0;
+    static Constants from(const ParamValues& p) { return {p["A"], p["C"], p["phi0"], p["lambda_power"]}; }
+  };
+  RheologySizeTerm(const Mixture& m, const ParamValues& rheology, Constants k, WetCorrection wet);
   double w_s(const FlowState& s) const;
-  // The pieces of Eq. 6-9 at I, for output and tests.
-  double percolation_probability(double I) const;  // Eq. 6-7, resolved
+  // lambda^-m [P(r) - P(1)] at I (the hole-passage factor; Eq. 6-7 with the net passage).
+  double passage_factor(double I) const;
+  // The same for any size ratio r and packing fraction phi (for the fits).
+  static double passage_factor(double r, double phi, const Constants& k);
   void check(const FlowState& s, const std::string& model, std::vector<std::string>& out) const;
   std::string summary() const;
 
  private:
   Mixture m_;
   RheologyFunctions rf_;
-  double A_, C_, phi0_;
+  Constants k_;
   WetCorrection wet_;
 };
 

@@ -11,6 +11,7 @@
 #include "continuum/continuum_case.hpp"
 #include "core/case_paths.hpp"
 #include "models/closure_sweep.hpp"
+#include "models/parameter_set.hpp"
 #include "models/rheology_functions.hpp"
 
 namespace segflow::cli {
@@ -33,6 +34,7 @@ struct Setup {
   double pressure = kDefaultPressure;
   std::string source;
   std::vector<std::string> input_warnings;
+  ParameterSetChoice choice;  // closure.parameter_set and what it gave
   const Mixture& mix() const { return loaded ? loaded->mixture : mixture; }
   const ParamValues& rheology() const { return loaded ? loaded->closure_context.rheology : ctx.rheology; }
 };
@@ -43,6 +45,7 @@ Schema closure_only_schema(const std::string& model) {
   declare_mixture_keys(s);
   s.add_params("closure", ClosureRegistry::instance().get(model, {}, "MODEL").params);
   s.add_params("rheology", rheology_param_specs());
+  declare_parameter_set_key(s);
   s.add_table_doc("flow", "Confining pressure of the sweep.");
   s.add(real_key("flow.pressure", "Pa", kDefaultPressure, 0.0, 1e9, "confining pressure", true));
   return s;
@@ -73,12 +76,20 @@ std::unique_ptr<Setup> make_setup() {
       // Another closure on the case's mixture and flow: the case's [closure] table belongs to
       // its own model, so MODEL takes its parameters from closure.* overrides only.
       std::vector<Override> case_sets, closure_sets;
-      for (auto& o : overrides) (o.path.rfind("closure.", 0) == 0 ? closure_sets : case_sets).push_back(o);
+      for (auto& o : overrides)
+        (o.path.rfind("closure.", 0) == 0 && o.path != kParameterSetKey ? closure_sets : case_sets).push_back(o);
       S->loaded = load_continuum_case(raw, case_sets);
       S->ctx.mixture = &S->loaded->mixture;
       S->ctx.rheology = S->loaded->closure_context.rheology;
-      S->closure = ClosureRegistry::instance().create(opt.model, closure_params_from(closure_sets), S->ctx);
+      // The case's parameter set gives MODEL's constants too.
+      const Case& c = S->loaded->resolved;
+      const ParameterSet set = load_parameter_set(c.str(kParameterSetKey), c.file(), c.where(kParameterSetKey), kParameterSetKey);
+      const ClosureInputs in = apply_parameter_set(set, ClosureRegistry::instance().get(opt.model).params, {},
+                                                   closure_params_from(closure_sets));
+      S->choice = in.choice;
+      S->closure = ClosureRegistry::instance().create(opt.model, in.closure, S->ctx);
     }
+    if (S->choice.name.empty()) S->choice = S->loaded->parameter_set;
     if (S->loaded->resolved.schema().find("flow.pressure")) S->pressure = S->loaded->resolved.real("flow.pressure");
     S->input_warnings = S->loaded->warnings;
     return S;
@@ -88,10 +99,12 @@ std::unique_ptr<Setup> make_setup() {
   const Case c = Case::resolve(raw, closure_only_schema(opt.model));
   S->mixture = mixture_from_case(c, S->input_warnings);
   S->ctx.mixture = &S->mixture;
-  S->ctx.rheology = resolve_params(rheology_param_specs(), c.params_under("rheology"), "rheology");
+  const ClosureInputs in = apply_parameter_set(c, ClosureRegistry::instance().get(opt.model).params);
+  S->choice = in.choice;
+  S->ctx.rheology = resolve_params(rheology_param_specs(), in.rheology, "rheology");
   S->pressure = c.real("flow.pressure");
   S->source = opt.sets.empty() ? "thesis default mixture" : "thesis default mixture with --set overrides";
-  S->closure = ClosureRegistry::instance().create(opt.model, c.params_under("closure"), S->ctx);
+  S->closure = ClosureRegistry::instance().create(opt.model, in.closure, S->ctx);
   return S;
 }
 
@@ -116,6 +129,7 @@ int closure_command() {
     j["model"] = opt.model;
     j["source"] = S->source;
     j["terms"] = sw.terms;
+    j["parameter_set"] = S->choice.json();
     j["mixture"] = {{"species1", {{"name", m.s1.name}, {"d_eff_m", m.s1.d_eff}, {"rho_kg_per_m3", m.s1.rho}}},
                     {"species2", {{"name", m.s2.name}, {"d_eff_m", m.s2.d_eff}, {"rho_kg_per_m3", m.s2.rho}}},
                     {"c0", m.c0},
@@ -150,6 +164,7 @@ int closure_command() {
   if (opt.csv) {
     std::cout << "# segflow closure " << opt.model << " on " << S->source << "; bulk d = " << fmt(sw.d_bulk)
               << " m, rho = " << fmt(sw.rho_bulk) << " kg/m^3\n";
+    std::cout << "# parameter set: " << S->choice.summary_line() << "\n";
     for (const auto& t : sw.terms) std::cout << "# term: " << t << "\n";
     for (const auto& w : S->input_warnings) std::cout << "# warning: " << w << "\n";
     for (const auto& w : warnings) std::cout << "# warning: " << w << "\n";
@@ -168,6 +183,7 @@ int closure_command() {
             << fmt(m.s2.rho) << " kg/m^3), c = " << fmt(sw.c) << ", P = " << fmt(sw.pressure) << " Pa\n";
   std::cout << "I = gamma_dot d sqrt(rho/P) with bulk d = " << fmt(sw.d_bulk) << " m, rho = " << fmt(sw.rho_bulk)
             << " kg/m^3\n";
+  std::cout << "parameter set: " << S->choice.summary_line() << "\n";
   for (const auto& t : sw.terms) std::cout << "term: " << t << "\n";
   std::cout << "\n";
   for (const char* h : header) std::printf("%14s", h);

@@ -1,6 +1,7 @@
 #include "continuum/continuum_case.hpp"
 
 #include "continuum/geometry_registry.hpp"
+#include "models/parameter_set.hpp"
 #include "models/rheology_functions.hpp"
 
 namespace segflow {
@@ -16,6 +17,7 @@ Schema continuum_schema(const std::string& geometry, const std::string& closure,
 
   s.add_table_doc("closure", "Segregation-velocity closure (models/) and its parameters.");
   s.add(string_key("closure.model", std::nullopt, ClosureRegistry::instance().names(), "closure name (`segflow list models`)"));
+  declare_parameter_set_key(s);
   if (ClosureRegistry::instance().contains(closure)) s.add_params("closure", ClosureRegistry::instance().get(closure).params);
   s.add_table_doc("diffusion", "Diffusion model and its parameters.");
   s.add(string_key("diffusion.model", std::string("savage"), DiffusionRegistry::instance().names(), "diffusion model"));
@@ -70,8 +72,11 @@ std::unique_ptr<LoadedCase> load_continuum_case(RawCase raw, const std::vector<O
   L.warnings = c.warnings();  // keys of a model replaced by --set, dropped
   L.mixture = mixture_from_case(c, L.warnings);
   L.closure_context.mixture = &L.mixture;
-  L.closure_context.rheology = resolve_params(rheology_param_specs(), c.params_under("rheology"), "rheology");
-  L.closure = ClosureRegistry::instance().create(L.closure_name, c.params_under("closure"), L.closure_context);
+  // The chosen parameter set (closure.parameter_set) under the case's own [closure]/[rheology] keys.
+  const ClosureInputs in_set = apply_parameter_set(c, ClosureRegistry::instance().get(L.closure_name).params);
+  L.parameter_set = in_set.choice;
+  L.closure_context.rheology = resolve_params(rheology_param_specs(), in_set.rheology, "rheology");
+  L.closure = ClosureRegistry::instance().create(L.closure_name, in_set.closure, L.closure_context);
   L.diffusion = DiffusionRegistry::instance().create(L.diffusion_name, c.params_under("diffusion"), L.mixture);
   L.numerics.rtol = c.real("numerics.rtol");
   L.numerics.atol = c.real("numerics.atol");

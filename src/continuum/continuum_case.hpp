@@ -10,6 +10,7 @@
 #include "core/case.hpp"
 #include "models/closure.hpp"
 #include "models/diffusion.hpp"
+#include "models/parameter_set.hpp"
 
 namespace segflow {
 
@@ -34,6 +35,7 @@ struct LoadedCase {
   std::shared_ptr<const Closure> closure;
   std::shared_ptr<const DiffusionModel> diffusion;
   std::string geometry, closure_name, diffusion_name;
+  ParameterSetChoice parameter_set;  // closure.parameter_set and which values came from it
   NumericsOptions numerics;
   std::vector<std::string> warnings;
   std::unique_ptr<ContinuumProblem> problem;

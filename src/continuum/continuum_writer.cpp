@@ -95,6 +95,7 @@ nlohmann::json continuum_summary_json(const LoadedCase& L, const ContinuumResult
   j["geometry"] = L.geometry;
   j["closure"] = L.closure_name;
   j["closure_terms"] = L.problem->closure_terms();
+  j["parameter_set"] = L.parameter_set.json();
   j["diffusion"] = L.diffusion_name;
   j["regime"] = L.problem->regime();
   j["version"] = SEGFLOW_VERSION;
@@ -115,6 +116,7 @@ void write_continuum_h5(const std::string& path, const LoadedCase& L, const Cont
   for (const auto& t : L.problem->closure_terms()) terms += (terms.empty() ? "" : "; ") + t;
   for (const auto& w : all_warnings(L, r)) warnings += (warnings.empty() ? "" : "\n") + w;
   f.attr("/", "closure_terms", terms);
+  f.attr("/", "parameter_set_json", L.parameter_set.json().dump());
   f.attr("/", "warnings", warnings);
   f.attr("/", "regime_json", L.problem->regime().dump());
   f.attr("/", "IS_steady", r.IS_steady);
@@ -195,6 +197,7 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
     os << "  (" << r.bound_repairs << " BDF steps projected back into [0, 1], conservatively; largest overshoot "
        << r.max_bound_violation << ")";
   os << "\n";
+  os << "  parameter set        " << L.parameter_set.summary_line() << "\n";
   const auto terms = L.problem->closure_terms();
   if (!terms.empty()) {
     os << "  closure terms:\n";

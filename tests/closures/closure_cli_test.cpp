@@ -32,7 +32,8 @@ bool contains(const std::string& s, const std::string& needle) { return s.find(n
 
 TEST(ClosureCli, JsonMasterCurveWithoutCase) {
   const CmdResult r = segflow(
-      "closure rheology-density --I 0.1:1.3:13 --json --set rheology.z_c=2 rheology.I_c=0.5 rheology.a_high=1");
+      "closure rheology-density --I 0.1:1.3:13 --json --set closure.parameter_set=thesis rheology.z_c=2 rheology.I_c=0.5 "
+      "rheology.a_high=1");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["model"], "rheology-density");
@@ -106,12 +107,19 @@ TEST(ClosureCli, WithACase) {
   EXPECT_EQ(j["pressure_Pa"], 78.0);
   EXPECT_EQ(j["points"][1]["w_s_m_per_s"], 1e-3);
   // Another closure on the case's mixture and pressure; the case's closure.w_s belongs to
-  // `constant` and is not passed on. beta = 2 halves 0.1245441196.
-  const CmdResult other = segflow("closure rheology-density" + case_arg + " --set closure.beta=2 --I 1:1:1 --json");
+  // `constant` and is not passed on. beta = 2 halves 0.1245441196 (thesis k = 6).
+  const CmdResult other = segflow("closure rheology-density" + case_arg +
+                                  " --set closure.parameter_set=thesis closure.beta=2 --I 1:1:1 --json");
   ASSERT_EQ(other.status, 0) << other.out;
   const auto k = nlohmann::json::parse(other.out);
   EXPECT_EQ(k["pressure_Pa"], 78.0);
   EXPECT_NEAR(k["points"][0]["w_s_over_sqrt_gd"].get<double>(), 0.1245441196 / 2, 1e-9);
+  EXPECT_EQ(k["parameter_set"]["name"], "thesis");
+  // By default the case's set is dem-fit, and MODEL takes its k from it.
+  const CmdResult dflt = segflow("closure rheology-density" + case_arg + " --I 1:1:1 --json");
+  const auto kd = nlohmann::json::parse(dflt.out);
+  EXPECT_EQ(kd["parameter_set"]["name"], "dem-fit");
+  EXPECT_NE(kd["parameter_set"]["from_set"].dump().find("closure.k = "), std::string::npos);
   EXPECT_EQ(segflow("closure rheology-density" + case_arg + " --set closure.w_s=1 --I 1:1:1").status, 2);
   // The case's pressure is used unless --pressure is given.
   const CmdResult p = segflow("closure constant" + case_arg + " --set flow.pressure=156 --I 1:1:1 --json");

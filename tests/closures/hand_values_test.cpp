@@ -98,29 +98,32 @@ HAND_COMPUTED_TEST(RheologyDensity, "rheology-density") {
 
 HAND_COMPUTED_TEST(RheologySize, "rheology-size") {
   ClosureUnderTest t("rheology-size", size_mixture());
-  // r = 1/2, d_l = 9 mm, A = 2.6, C = 2.7, phi0 = 0.74, T_bar = I^-1/2.
+  // r = 1/2, d_l = 9 mm, A = 2.6, C = 2.7, phi0 = 0.74, lambda_power = 2, T_bar = I^-1/2 (the thesis set).
   // (1) I = 0.25: phi = 0.6 - 0.16 * 0.25 = 0.56; lambda = (0.74/0.56)^(1/3) - 1 = 0.09735689700;
-  //     hole = (2.7 * 0.74/0.56)^(1/3) - 1 = 0.5280438559; P = exp(-(0.5/0.5280438559)^2)/lambda^2
-  //     = 0.4079532655 * 105.5034237 = 43.04046622; Z_s I = 0.25 * 0.6299605249 = 0.1574901312;
+  //     hole = (2.7 * 0.74/0.56)^(1/3) - 1 = 0.5280438559; net passage P(r) - P(1)
+  //     = exp(-(0.5/0.5280438559)^2) - exp(-(1/0.5280438559)^2) = 0.4079532655 - 0.02769756915;
+  //     times 1/lambda^2 = 105.5034237: 40.11827784; Z_s I = 0.25 * 0.6299605249 = 0.1574901312;
   //     sqrt(T_bar) = 0.25^-1/4 = 1.414213562;
-  //     w_s = 0.2971363323 * 2.6 * 43.04046622 * 0.1574901312 * 1.414213562 = 7.405841552 m/s.
-  EXPECT_REL(t.w_s(state(0.5, 10, 78, 0.25)), 7.405841552);
+  //     w_s = 0.2971363323 * 2.6 * 40.11827784 * 0.1574901312 * 1.414213562 = 6.903029525 m/s.
+  EXPECT_REL(t.w_s(state(0.5, 10, 78, 0.25)), 6.903029525);
   // (2) I = 1.0: phi = 0.44, lambda = 0.1892130903, hole = 0.6559514603,
-  //     P = exp(-(0.5/0.6559514603)^2)/lambda^2 = 0.5593234306 * 27.93171758 = 15.62286410,
-  //     Z_s I = 0.25, sqrt(T_bar) = 1: w_s = 0.2971363323 * 2.6 * 15.62286410 * 0.25 = 3.017378351 m/s.
-  EXPECT_REL(t.w_s(state(0.5, 10, 78, 1.0)), 3.017378351);
-  // Decreasing as r -> 1 (above r = hole = 0.528, where r^2 exp(-(r/hole)^2) peaks):
-  // hand values at I = 0.25: r = 0.6: 7.187957329, r = 0.8: 4.681301652, r = 0.99: 2.117051628 m/s.
+  //     (exp(-(0.5/0.6559514603)^2) - exp(-(1/0.6559514603)^2))/lambda^2 = (0.5593234306 - 0.09787055498)
+  //     * 27.93171758 = 12.88917140, Z_s I = 0.25, sqrt(T_bar) = 1: w_s = 2.489396726 m/s.
+  EXPECT_REL(t.w_s(state(0.5, 10, 78, 1.0)), 2.489396726);
+  // Decreasing as r -> 1 and vanishing continuously there (physics.md §8 D1): hand values at
+  // I = 0.25: r = 0.6: 6.463908009, r = 0.8: 3.394102862, r = 0.99: 0.1458273557,
+  // r = 1 - 1e-6: 1.442633886e-5 m/s (linear in 1 - r).
   double previous = std::numeric_limits<double>::infinity();
-  for (double r : {0.6, 0.7, 0.8, 0.9, 0.99}) {
+  for (double r : {0.6, 0.7, 0.8, 0.9, 0.99, 1.0 - 1e-6}) {
     ClosureUnderTest u("rheology-size", mixture_of(sphere("l", 9e-3, 1300), sphere("s", r * 9e-3, 1300)));
     const double w = u.w_s(state(0.5, 10, 78, 0.25));
     EXPECT_LT(w, previous) << "r = " << r;
     previous = w;
-    if (r == 0.6) EXPECT_REL(w, 7.187957329);
-    if (r == 0.8) EXPECT_REL(w, 4.681301652);
+    if (r == 0.6) EXPECT_REL(w, 6.463908009);
+    if (r == 0.8) EXPECT_REL(w, 3.394102862);
+    if (r == 0.99) EXPECT_REL(w, 0.1458273557);
   }
-  EXPECT_REL(previous, 2.117051628);
+  EXPECT_NEAR(previous, 1.442633886e-5, 1e-7 * 1.442633886e-5);  // round-off in 1 - r: ~1e-10
 }
 
 HAND_COMPUTED_TEST(RheologyWet, "rheology-wet") {
@@ -144,10 +147,10 @@ HAND_COMPUTED_TEST(RheologyWet, "rheology-wet") {
 HAND_COMPUTED_TEST(RheologyFamily, "rheology") {
   const FlowState s = state(0.5, 10, 78, 0.25);
   // (1) larger and lighter species 1 (9 mm acetate over 4.5 mm glass): both terms, summed.
-  //     density term (d = d_large = 9 mm) = 2.331268640e-2, size term (r = 1/2, d_l = 9 mm) = 7.405841552:
-  //     w_s = 7.429154238 m/s.
+  //     density term (d = d_large = 9 mm) = 2.331268640e-2, size term (r = 1/2, d_l = 9 mm) = 6.903029525:
+  //     w_s = 6.926342211 m/s.
   ClosureUnderTest both("rheology", size_and_density_mixture());
-  EXPECT_REL(both.w_s(s), 7.429154238);
+  EXPECT_REL(both.w_s(s), 6.926342211);
   const auto terms = both.closure->terms();
   ASSERT_EQ(terms.size(), 3u);
   EXPECT_EQ(terms[0].rfind("density", 0), 0u);
@@ -164,7 +167,7 @@ HAND_COMPUTED_TEST(RheologyFamily, "rheology") {
   ClosureUnderTest density("rheology", density_mixture());
   EXPECT_REL(density.w_s(s), 2.331268640e-2);
   ClosureUnderTest size("rheology", size_mixture());
-  EXPECT_REL(size.w_s(s), 7.405841552);
+  EXPECT_REL(size.w_s(s), 6.903029525);
   ClosureUnderTest none("rheology", identical_mixture());
   EXPECT_EQ(none.w_s(s), 0.0);
   EXPECT_EQ(none.closure->terms().at(0).rfind("none", 0), 0u);
