@@ -6,6 +6,7 @@
 // closure.parameter_set = "PREFIX.toml". --runs and --points refit stored outputs without DEM.
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -194,7 +195,7 @@ struct Fits {
   std::vector<FitResult> rheology;  // z, phi, T, k
   FitResult size;
   ParamValues merged, fixed;
-  std::vector<std::string> warnings, excluded;
+  std::vector<std::string> warnings, excluded, held;  // held: too few points, kept at the thesis' value
 };
 
 Fits fit_all(const RheologyData& all) {
@@ -210,6 +211,18 @@ Fits fit_all(const RheologyData& all) {
   }
   if (density.points.empty()) throw InputError("segflow calibrate: no density-intruder point to fit z, phi, T_bar, k");
   if (size.points.empty()) throw InputError("segflow calibrate: no size-intruder point (full gravity) to fit A, C");
+  // An exponent of z(I) that fewer than 2 confined points determine is held at the thesis' value.
+  const ParamValues rh0 = merged_rheology({}, f.fixed);
+  int below = 0, above = 0;
+  for (const auto& p : density.points) (p.I > rh0["I_c"] ? above : below)++;
+  for (const auto& [name, n] : {std::pair<std::string, int>{"a_low", below}, {"a_high", above}})
+    if (n < 2 && !f.fixed.has(name)) {
+      f.fixed.set(name, rh0[name]);
+      f.held.push_back("rheology." + name);
+      f.warnings.push_back("z fit: only " + std::to_string(n) + " confined point(s) on the " +
+                           (name == "a_low" ? "low" : "high") + " side of I_c: " + name + " held at " +
+                           fmt(rh0[name]) + " (thesis)");
+    }
   FitOptions fo;
   fo.fixed = f.fixed;
   f.rheology.push_back(fit_coordination(density, fo));
@@ -221,7 +234,7 @@ Fits fit_all(const RheologyData& all) {
   size_fixed.set("phi0", 0.74);
   size_fixed.set("lambda_power", 0.0);
   f.size = fit_size_term(size, f.merged, fo, size_fixed);
-  f.warnings = all.warnings;
+  f.warnings.insert(f.warnings.begin(), all.warnings.begin(), all.warnings.end());
   for (const auto& r : f.rheology) f.warnings.insert(f.warnings.end(), r.warnings.begin(), r.warnings.end());
   f.warnings.insert(f.warnings.end(), f.size.warnings.begin(), f.size.warnings.end());
   return f;
@@ -276,8 +289,11 @@ std::string set_toml(const Fits& f, const Provenance& pv) {
   os << "\n[standard_error.rheology]\n" << se_r.str() << "\n[standard_error.closure]\n" << se_c.str();
   os << "\n[notes]\n\"closure.beta\" = \"held fixed: density intruders determine only k beta\"\n"
         "\"closure.phi0, closure.lambda_power\" = \"held fixed (0.74; 0: the passage factor is a probability)\"\n";
-  for (const auto& s : rheology_param_specs())
-    if (f.fixed.has(s.name)) os << "\"rheology." << s.name << "\" = \"held fixed by --fix\"\n";
+  for (const auto& s : rheology_param_specs()) {
+    const bool held = std::find(f.held.begin(), f.held.end(), "rheology." + s.name) != f.held.end();
+    if (held) os << "\"rheology." << s.name << "\" = \"held at the thesis' value: fewer than 2 confined points determine it\"\n";
+    else if (f.fixed.has(s.name)) os << "\"rheology." << s.name << "\" = \"held fixed by --fix\"\n";
+  }
   return os.str();
 }
 

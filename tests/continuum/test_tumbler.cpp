@@ -440,7 +440,8 @@ TEST(Tumbler, SegregationFasterThanFreeFallIsWarnedAbout) {
   auto has = [](const std::vector<std::string>& w) {
     return std::any_of(w.begin(), w.end(), [](const std::string& s) { return s.find("faster than free fall") != std::string::npos; });
   };
-  auto size = load_main({"species2.rho=2500", "species2.d=1.5e-3"});
+  // (The thesis' printed size constants; the dem-fit set's A is fitted to the DEM, V_s ~ 0.04.)
+  auto size = load_main({"species2.rho=2500", "species2.d=1.5e-3", "closure.parameter_set=thesis"});
   EXPECT_TRUE(has(size->problem->warnings()));
   auto main = load_main({});
   EXPECT_FALSE(has(main->problem->warnings()));
@@ -451,7 +452,7 @@ TEST(TumblerSteady, HighPecletSteadyStateByFirstOrderContinuation) {
   // limiters switch in the one tube that holds the front), the first-order donor-acceptor scheme
   // converges, and Newton from its root finds the second-order steady state. That state is a
   // fixed point of the delay system: half a revolution from it moves c by little.
-  auto L = load_main({"species2.rho=2500", "species2.d=2.7e-3"});
+  auto L = load_main({"species2.rho=2500", "species2.d=2.7e-3", "closure.parameter_set=thesis"});  // thesis magnitude
   const auto r = run_continuum(*L->problem, L->numerics);
   std::printf("r = 0.9: %s; IS %.6f\n", r.path.c_str(), r.IS_steady);
   ASSERT_TRUE(r.newton.converged) << r.newton.message;
