@@ -1,13 +1,24 @@
 // rheology-size (Liu & McCarthy 2018): size segregation as frustrated free fall (Eq. 6-8) times
-// the probability of percolating through a hole (Eq. 6-5...6-7):
-//   w_s / sqrt(g_n d_l) = A (1/lambda)^2 Z_s sqrt(T_bar) I exp(-(r / ((C phi0/phi)^(1/3) - 1))^2)
-// with Z_s = r^2 z(I), lambda = (phi0/phi)^(1/3) - 1 (Eq. 6-6), phi = phi(I), T_bar = T0 I^-n_T.
+// the passage through a hole (Eq. 6-5...6-7), in the form of src/physics.md §8 D1:
+//   w_s / sqrt(g_n d_l) = A lambda^-m Z_s sqrt(T_bar) I [P(r) - P(1)],   P(r) = exp(-(r/L)^2),
+//   L = (C phi0/phi)^(1/3) - 1 (hole size), Z_s = r^2 z(I), lambda = (phi0/phi)^(1/3) - 1 (Eq. 6-6),
+//   phi = phi(I), T_bar = T0 I^-n_T; m = lambda_power.
 // [resolved] Eq. 6-9 as printed puts r inside the cube root; the Eq. 6-7 form is used.
-// The model does not vanish as r -> 1 (it was fitted on r = 0.5...0.75); it is set to zero for
-// species of equal size, and warns outside the fitted range.
-// Validity: plane shear of a small tracer in large spheres, r in [0.35, 0.75], I in [0.1, 1.4].
-// Magnitude: with the thesis' A = 2.6 the built-in DEM's size intruders segregate 225-1035x more
-// slowly than this predicts; the DEM fits A ~ 0.004-0.008 (validation/fit/size_intruder_check.md).
+// Why this form (DEM size intruders r = 0.5, 0.6, 0.75, 0.9, 1 at I = 0.34 under full gravity,
+// validation/fit/NOTES.md "Size term"):
+//  - The thesis' structure is kept: coordination r^2 z(I), sqrt(T_bar), I and the hole factor.
+//  - r -> 1: a hole passes a small grain with P(r) and an equal one with P(1); only the difference
+//    is a net flux, so the term vanishes continuously (linearly in 1 - r) at r = 1. The printed
+//    r^2 P(r) is still 2.1 m/s at r = 0.99; the DEM's r = 1 control reads +0.0011 +- 0.0022 m/s.
+//  - m: the printed (1/lambda)^2 makes the "probability" 40-100 (src/physics.md D1). The dem-fit set
+//    uses m = 0, so the factor is a probability in [0, 1] and A an O(1) drag correction; the
+//    thesis set keeps m = 2 (the DEM then needs A ~ 600x below 2.6: size_intruder_check.md).
+//  - C is fitted with A: C sets how fast the passage falls with r. The DEM's V_s drops ~3x from
+//    r = 0.5 to 0.75, steeper than C = 2.7 gives (hole L = 0.53): the fit gives C ~ 2.3 (L ~ 0.45).
+//    A form linear in (1 - r) (Hajra) with the r^2 coordination rises from r = 0.5 to 0.75 and
+//    cannot follow that drop.
+// Validity: plane shear of a small tracer in large spheres, r in [0.35, 0.75] (thesis; the DEM fit
+// covers 0.5-1), I in [0.1, 1.4]; the DEM fit has one I (0.34): the I-dependence is the thesis'.
 #include "models/closure.hpp"
 #include "models/closure_checks.hpp"
 #include "models/rheology_terms.hpp"

@@ -409,7 +409,13 @@ int calibrate_command(const std::string& command_line) {
         "dem_case: " + pv.dem_case, "commit: " + pv.commit, "seeds: " + std::to_string(opt.seed),
         "density_overrides: " + pv.density_overrides, "size_overrides: " + pv.size_overrides,
         "density_runs: " + joined(pv.density_runs), "size_runs: " + joined(pv.size_runs)};
-    write_atomically(opt.out + "_points.csv", rheology_csv(data, header));
+    RheologyData kept;  // the CSV carries the points the fit used (a refit from it is the same fit)
+    std::vector<std::string> h = header;
+    for (const auto& p : data.points) {
+      if (p.confined) kept.points.push_back(p);
+      else h.push_back("left out (not confined): " + p.source);
+    }
+    write_atomically(opt.out + "_points.csv", rheology_csv(kept, h));
     j["files"]["points"] = opt.out + "_points.csv";
   }
   write_atomically(opt.out + ".toml", text);

@@ -35,15 +35,17 @@ TEST(ParameterSet, ShippedSetsCarryProvenanceAndStandardErrors) {
     EXPECT_FALSE(src.commit.empty());
     EXPECT_FALSE(src.seeds.empty());
     EXPECT_FALSE(src.runs.empty());
-    for (const auto& run : src.runs)  // the stored DEM references the set was fitted to
-      EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(SEGFLOW_SOURCE_DIR) / run)) << run;
   }
+  // The stored DEM points the set was fitted to (validation/fit/run_calibration.sh).
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(SEGFLOW_SOURCE_DIR) / "validation/fit/dem_calibration_points.csv"));
   // Every [rheology] value is given, and each fitted one has an SE > 0.
   for (const auto& s : rheology_param_specs()) {
     ASSERT_TRUE(d.rheology.has(s.name)) << s.name;
-    if (s.name != "I_c") EXPECT_GT(d.se.at("rheology." + s.name), 0.0) << s.name;
+    const std::string key = "rheology." + s.name;
+    if (d.se.count(key)) EXPECT_GT(d.se.at(key), 0.0) << s.name;
+    else EXPECT_TRUE(s.name == "I_c" || d.notes.count(key)) << s.name << ": neither fitted nor noted as held";
   }
-  EXPECT_GT(d.se.at("closure.k"), 0.0);
+  for (const char* k : {"closure.k", "closure.A", "closure.C", "rheology.z_c", "rheology.T0"}) EXPECT_GT(d.se.at(k), 0.0) << k;
   // The thesis set is the declared defaults: it gives no values of its own.
   const ParameterSet& t = builtin_parameter_set("thesis");
   EXPECT_TRUE(t.rheology.all().empty());
