@@ -6,6 +6,7 @@
 
 #include "continuum/regime_checks.hpp"
 #include "core/case.hpp"
+#include "core/resource_budget.hpp"
 #include "models/mixture.hpp"
 
 namespace segflow {
@@ -27,7 +28,7 @@ void declare_tumbler_keys(Schema& s) {
                 "layer columns along the surface (equal widths in xi = x/L); a multiple of 2 x cells_across, so that every "
                 "streamtube meets the layer bottom at a column face; unset: 2 x cells_across (finer columns barely "
                 "change the steady IS, validation/tumbler/NOTES.md)"));
-  s.add(int_key("numerics.cells_across", 28, 2, 100000,
+  s.add(int_key("numerics.cells_across", 28, 2, 4000,
                 "streamtubes across the layer (cells across it at xi = 0, of equal thickness there)"));
   s.add(int_key("numerics.history_per_revolution", 50, 4, 1000000,
                 "largest step = one revolution / this; sets how finely the bed's delay history is sampled in time"));
@@ -69,13 +70,22 @@ TumblerSettings read_tumbler_settings(const Case& c, const Mixture& mix) {
     c.fail("numerics.cells_along",
            "must be a multiple of 2 x numerics.cells_across = " + std::to_string(2 * ny) +
                " (every streamtube must meet the layer bottom at a column face), got " + std::to_string(nx));
+  // Measured 2.9-4.0 kB per layer cell in a full run (grid, bed history, Jacobian, KLU), with
+  // about nx ny / 2 layer cells: refuse what cannot fit before allocating (core/resource_budget).
+  require_memory(c, c.given("numerics.cells_along") ? "numerics.cells_along" : "numerics.cells_across",
+                 4e3 * 0.5 * static_cast<double>(nx) * static_cast<double>(ny), "streamtube grid and its solver");
   s.cells_along = static_cast<std::size_t>(nx);
   s.cells_across = static_cast<std::size_t>(ny);
   s.max_step = (2.0 * M_PI / s.omega) / static_cast<double>(c.integer("numerics.history_per_revolution"));
   s.initial_state = c.str("initial.state");
   s.layout = c.str("initial.layout");
+  // The box grid costs time in proportion to the squares it tiles (a 100 m drum in 1 cm boxes
+  // took minutes): count them first.
+  const double a = c.real("output.box_size"), fill_area = s.sec.area();
+  require_at_most(c, "output.box_size", fill_area / (a * a), 1e5, "IS boxes",
+                  "give output.box_size >= " + fmt_sig(std::sqrt(fill_area / 1e5)) + " m for this drum");
   try {
-    s.boxes = std::make_shared<const TumblerBoxGrid>(s.sec, c.real("output.box_size"));
+    s.boxes = std::make_shared<const TumblerBoxGrid>(s.sec, a);
   } catch (const std::invalid_argument& e) {
     c.fail("output.box_size", e.what());
   }

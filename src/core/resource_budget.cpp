@@ -5,7 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 
 #include "core/case.hpp"
 
@@ -13,11 +13,10 @@ namespace segflow {
 
 namespace {
 
-std::string sci(double v) {
-  std::ostringstream os;
-  os.precision(2);
-  os << v;
-  return os.str();
+std::string sci(double v) {  // 2-3 significant digits: 64, 640, 3.9e+07
+  char b[32];
+  std::snprintf(b, sizeof b, v >= 1e5 ? "%.2g" : "%.3g", v);
+  return b;
 }
 
 double limit_of(int resource) {

@@ -11,6 +11,16 @@
 
 #include <gtest/gtest.h>
 
+// Built with AddressSanitizer (which reserves terabytes of address space, so `ulimit -v` tests
+// cannot run, and which checks leaks itself).
+#if defined(__SANITIZE_ADDRESS__)
+#define SEGFLOW_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SEGFLOW_UNDER_ASAN 1
+#endif
+#endif
+
 namespace segflow::test {
 
 struct CliResult {

@@ -6,14 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "../shear_cell_fixture.hpp"
+#include "cli_run.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SEGFLOW_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SEGFLOW_UNDER_ASAN 1
-#endif
-#endif
 
 namespace segflow {
 namespace {
