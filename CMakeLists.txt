@@ -87,6 +87,12 @@ target_link_libraries(segflow_core PUBLIC
   ${HDF5_C_LIBRARIES} PkgConfig::CAIRO OpenMP::OpenMP_CXX)
 target_compile_options(segflow_core PRIVATE -Wall -Wextra -Wpedantic)
 
+# The layers point one way (README, Layout): checked on every build, before anything compiles.
+add_custom_target(check_layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}
+                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_layers.cmake
+                  COMMENT "Checking that #include points one way between the layers")
+add_dependencies(segflow_core check_layers)
+
 add_library(segflow_core_whole INTERFACE)
 target_link_libraries(segflow_core_whole INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,segflow_core>")
 add_library(segflow::core ALIAS segflow_core_whole)

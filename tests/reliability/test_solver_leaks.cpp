@@ -23,14 +23,15 @@ TEST(SolverLeaks, RepeatedNewtonSolvesDoNotGrowTheHeap) {
 #ifdef SEGFLOW_UNDER_ASAN
   GTEST_SKIP() << "under AddressSanitizer, LeakSanitizer checks every allocation instead";
 #endif
-  // Allocator caches and containers settle within ~100 solves (measured: the heap in use then
-  // stays flat to the byte over 2000 more), so warm up first, then count.
-  for (int i = 0; i < 150; ++i) steady_once();
+  // Allocator caches and containers grow in steps over the first few hundred solves, then stay
+  // flat to the byte (measured over 2000 more); a leak grows linearly. So count only the last
+  // 300 of 750 solves.
+  for (int i = 0; i < 450; ++i) steady_once();
   const std::size_t before = mallinfo2().uordblks;
-  constexpr int kSolves = 600;
+  constexpr int kSolves = 300;
   for (int i = 0; i < kSolves; ++i) steady_once();
   const long grown = static_cast<long>(mallinfo2().uordblks) - static_cast<long>(before);
-  // One leaked flag name per solve is >= 24 B: 14 kB over 600 solves.
+  // One leaked flag name per solve is >= 24 B: 7 kB over 300 solves.
   EXPECT_LT(grown, 24L * kSolves / 4) << "heap grew by " << grown << " B over " << kSolves << " steady solves";
 }
 
