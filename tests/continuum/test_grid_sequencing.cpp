@@ -14,7 +14,11 @@ using namespace segflow;
 
 namespace {
 
+// The three cases were chosen for a convergence order in (1, 2) with the thesis constants; with
+// the dem-fit set, fill 0.5 converges at order 2.12 and the order-2 estimate is then conservative
+// (0.00207 against a true 0.00186), outside the bracket this test asserts.
 std::unique_ptr<LoadedCase> load_main(std::vector<std::string> sets) {
+  sets.insert(sets.begin(), "closure.parameter_set=thesis");
   std::vector<Override> o;
   for (const auto& s : sets) o.push_back(parse_override(s));
   return load_continuum_case(RawCase::from_file(resolve_case_path("tumbler")), o);

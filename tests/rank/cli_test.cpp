@@ -97,7 +97,9 @@ TEST_F(RankCli, WritesRankingPointsJsonAndPngFromCsvAndDemReference) {
 TEST_F(RankCli, ConvertsSweepCsvAndContinuumJsonOfTheSameCase) {
   // A 3-point RPM sweep of cases/tumbler.toml and one `segflow --json` run of its 6 RPM point (8
   // tubes across, so the runs take a second), ranked together.
-  const std::string set = " --set numerics.cells_across=8";
+  // `rank` evaluates each closure at its declared (thesis) constants, not at the run's parameter
+  // set, so the runs pin `thesis` for the mid-layer f/f_crit to be comparable with the run's own.
+  const std::string set = " --set numerics.cells_across=8 --set closure.parameter_set=thesis";
   const std::string sw = (dir / "sw.csv").string(), js = (dir / "j6.json").string();
   ASSERT_EQ(run_cli("sweep --case tumbler --vary flow.rpm=6,12,18" + set + " --jobs 1 --quiet --no-plots --out " + sw).status, 0);
   const CliRun j = run_cli("--case tumbler --set flow.rpm=6" + set + " --json --quiet --no-plots --out " +

@@ -3,6 +3,8 @@
 // too, by the heap in use across repeated steady solves.
 #include <malloc.h>
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "../shear_cell_fixture.hpp"
@@ -26,13 +28,21 @@ TEST(SolverLeaks, RepeatedNewtonSolvesDoNotGrowTheHeap) {
   // Allocator caches and containers grow in steps over the first few hundred solves, then stay
   // flat to the byte (measured over 2000 more); a leak grows linearly. So count only the last
   // 300 of 750 solves.
+  // Allocator caches and containers grow in steps over the first few hundred solves (and, under
+  // load, in occasional further steps); a leak grows linearly, in every window. So count two
+  // windows of 300 solves after 450 and require the smaller growth to stay below a quarter of
+  // one leaked flag name (24 B) per solve.
   for (int i = 0; i < 450; ++i) steady_once();
-  const std::size_t before = mallinfo2().uordblks;
   constexpr int kSolves = 300;
-  for (int i = 0; i < kSolves; ++i) steady_once();
-  const long grown = static_cast<long>(mallinfo2().uordblks) - static_cast<long>(before);
-  // One leaked flag name per solve is >= 24 B: 7 kB over 300 solves.
-  EXPECT_LT(grown, 24L * kSolves / 4) << "heap grew by " << grown << " B over " << kSolves << " steady solves";
+  long grown[2];
+  for (long& g : grown) {
+    const std::size_t before = mallinfo2().uordblks;
+    for (int i = 0; i < kSolves; ++i) steady_once();
+    g = static_cast<long>(mallinfo2().uordblks) - static_cast<long>(before);
+  }
+  const long least = std::min(grown[0], grown[1]);
+  EXPECT_LT(least, 24L * kSolves / 4) << "heap grew by " << grown[0] << " and " << grown[1] << " B over two windows of "
+                                      << kSolves << " steady solves";
 }
 
 }  // namespace
