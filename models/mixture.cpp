@@ -63,7 +63,8 @@ Mixture mixture_from_case(const Case& c, std::vector<std::string>& warnings) {
     if (s.shape == "sphere" && s.length != 0.0)
       c.fail(t + ".length", "length is only used when shape = \"cylinder\"");
     s.shape_method = c.str(t + ".shape_method");
-    if (s.shape == "sphere" && c.given(t + ".shape_method"))
+    // A resolved case states every default, so only a non-default method on a sphere is an error.
+    if (s.shape == "sphere" && c.given(t + ".shape_method") && s.shape_method != default_shape_method())
       c.fail(t + ".shape_method", "shape_method is only used when shape = \"cylinder\"");
     s.d_eff = effective_diameter(s);  // Ch. 8: a cylinder segregates as a sphere of d_eff
     return s;

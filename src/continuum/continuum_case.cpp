@@ -75,6 +75,8 @@ std::unique_ptr<LoadedCase> load_continuum_case(RawCase raw, const std::vector<O
   // The chosen parameter set (closure.parameter_set) under the case's own [closure]/[rheology] keys.
   const ClosureInputs in_set = apply_parameter_set(c, ClosureRegistry::instance().get(L.closure_name).params);
   L.parameter_set = in_set.choice;
+  for (const auto& [name, v] : in_set.rheology.all()) L.resolved.restate_default("rheology." + name, v.value);
+  for (const auto& [name, v] : in_set.closure.all()) L.resolved.restate_default("closure." + name, v.value);
   L.closure_context.rheology = resolve_params(rheology_param_specs(), in_set.rheology, "rheology");
   L.closure = ClosureRegistry::instance().create(L.closure_name, in_set.closure, L.closure_context);
   L.diffusion = DiffusionRegistry::instance().create(L.diffusion_name, c.params_under("diffusion"), L.mixture);

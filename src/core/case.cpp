@@ -382,6 +382,12 @@ ParamValues Case::params_under(const std::string& table) const {
   return out;
 }
 
+void Case::restate_default(const std::string& path, double used) {
+  auto it = values_.find(path);
+  if (it == values_.end() || it->second.given || !std::holds_alternative<double>(it->second.value)) return;
+  it->second.value = used;
+}
+
 std::string Case::to_toml() const {
   toml::table root;
   for (const auto& [path, v] : values_) {

@@ -116,6 +116,9 @@ class Case {
   ParamValues params_under(const std::string& table) const;
   const std::string& file() const { return file_; }
   std::string to_toml() const;  // the fully resolved case
+  // A defaulted Real key whose value came from elsewhere (a parameter set): the resolved case then
+  // states the value the run used, so reloading it reproduces the run. Given keys are left alone.
+  void restate_default(const std::string& path, double used);
   const Schema& schema() const { return schema_; }
   // Error at the position of `path` (or the file, when defaulted).
   [[noreturn]] void fail(const std::string& path, const std::string& message) const;
