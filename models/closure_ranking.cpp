@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "models/closure_checks.hpp"
 #include "models/critical_frequency.hpp"
+#include "models/parameter_set.hpp"
 #include "models/rheology_functions.hpp"
 
 namespace segflow {
@@ -168,9 +169,11 @@ double spearman_p_value(const std::vector<double>& x, const std::vector<double>&
 namespace {
 
 // One closure's f/f_crit at every point: general Eq. 3-4 (grain and mid-layer pressure), printed form.
-ClosureRank closure_ratios(const std::string& name, const RankResult& R, const ParamValues& rheology) {
+ClosureRank closure_ratios(const std::string& name, const RankResult& R, const ParameterSet& set) {
   ClosureRank c;
   c.closure = name;
+  const ClosureInputs in = apply_parameter_set(set, ClosureRegistry::instance().get(name).params, {}, {});
+  const ParamValues rheology = resolve_params(rheology_param_specs(), in.rheology, "rheology");
   std::set<std::string> warnings;
   bool has_closed = true;
   for (const RankFlow& f : R.flows) {
@@ -179,7 +182,7 @@ ClosureRank closure_ratios(const std::string& name, const RankResult& R, const P
     ctx.rheology = rheology;
     std::unique_ptr<Closure> cl;
     try {
-      cl = ClosureRegistry::instance().create(name, ParamValues{}, ctx);
+      cl = ClosureRegistry::instance().create(name, in.closure, ctx);
     } catch (const InputError& e) {
       c.note = std::string("not applicable: ") + e.what();
       return c;
@@ -255,10 +258,11 @@ RankResult rank_closures(const std::vector<RankPoint>& points, const RankOptions
     IS.push_back(p.IS);
   }
   if (constant(IS)) throw InputError("segflow rank: IS is " + format_number(IS.front()) + " at every point; nothing to rank");
-  const ParamValues rheology = resolve_params(rheology_param_specs(), ParamValues{}, "rheology");
+  const ParameterSet set = load_parameter_set(opt.parameter_set, "", SourcePos{}, "--parameter-set");
+  R.parameter_set = opt.parameter_set;
   std::vector<ClosureRank> ranked, unranked;
   for (const auto& name : ClosureRegistry::instance().names()) {
-    ClosureRank c = closure_ratios(name, R, rheology);
+    ClosureRank c = closure_ratios(name, R, set);
     if (c.general.empty()) {
       unranked.push_back(std::move(c));
       continue;

@@ -67,6 +67,9 @@ struct RankOptions {
   std::size_t permutations = 20000;  // Monte Carlo permutations when n > exact_permutation_max
   std::size_t exact_permutation_max = 8;
   std::uint64_t seed = 20261216;
+  // Closure constants: a built-in set name or a calibrate-written .toml, as closure.parameter_set.
+  // The default is the runs' default, so rank's f/f_crit matches the runs it ranks.
+  std::string parameter_set = "dem-fit";
 };
 // Permutation p-value of |r_s|: exact over all n! orderings of y for n <= opt.exact_permutation_max.
 double spearman_p_value(const std::vector<double>& x, const std::vector<double>& y, const RankOptions& opt,
@@ -85,8 +88,9 @@ struct ClosureRank {
 struct RankResult {
   std::vector<RankFlow> flows;      // per point
   std::vector<ClosureRank> closures;  // ranked ones first, best first
+  std::string parameter_set;          // the set every closure was evaluated with
 };
-// Every closure in the registry, default parameters and [rheology] defaults. Throws InputError
+// Every closure in the registry, its constants and [rheology] from opt.parameter_set. Throws InputError
 // for fewer than 3 points or a constant IS.
 RankResult rank_closures(const std::vector<RankPoint>& points, const RankOptions& opt = {});
 

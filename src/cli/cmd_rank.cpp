@@ -78,6 +78,7 @@ nlohmann::json ranking_json(const std::vector<RankPoint>& pts, const RankResult&
                 "3-16, 3-19; mid-layer: w_s at the continuum's lithostatic pressure at y = -delta0/2";
   j["bootstrap_resamples"] = opt.rank.bootstrap;
   j["seed"] = opt.rank.seed;
+  j["parameter_set"] = r.parameter_set;
   j["notes"] = notes;
   auto& cl = j["closures"] = nlohmann::json::array();
   for (const auto& c : r.closures) {
@@ -113,7 +114,8 @@ nlohmann::json ranking_json(const std::vector<RankPoint>& pts, const RankResult&
 
 void print_ranking(const std::vector<RankPoint>& pts, const RankResult& r, const std::vector<std::string>& notes) {
   std::cout << "segflow rank: " << pts.size() << " points; f/f_crit by Eq. 3-4 with w_s at P = rho_avg g d cos(theta) "
-               "(Eq. 3-11, one grain deep)\n\n";
+               "(Eq. 3-11, one grain deep); closure constants from parameter set '"
+            << r.parameter_set << "'\n\n";
   std::printf("%-5s %-17s %8s %7s %9s %8s %10s %10s\n", "rank", "closure", "r_s", "SE", "p", "P(first)", "r_s print",
               "r_s mid");
   for (const auto& c : r.closures) {
@@ -192,6 +194,8 @@ const Commands::Registration reg(
        sub.add_option("--bootstrap", opt.rank.bootstrap, "bootstrap resamples for SE and P(first) (default 2000)")
            ->check(CLI::Range(100, 1000000));
        sub.add_option("--seed", opt.rank.seed, "random seed of the bootstrap and permutations");
+       sub.add_option("--parameter-set", opt.rank.parameter_set,
+                      "closure constants: dem-fit (default, as the runs), thesis, or a .toml from `segflow calibrate`");
        sub.add_flag("--json", opt.json, "print the result as one JSON object");
        return rank_command;
      }});

@@ -97,9 +97,9 @@ TEST_F(RankCli, WritesRankingPointsJsonAndPngFromCsvAndDemReference) {
 TEST_F(RankCli, ConvertsSweepCsvAndContinuumJsonOfTheSameCase) {
   // A 3-point RPM sweep of cases/tumbler.toml and one `segflow --json` run of its 6 RPM point (8
   // tubes across, so the runs take a second), ranked together.
-  // `rank` evaluates each closure at its declared (thesis) constants, not at the run's parameter
-  // set, so the runs pin `thesis` for the mid-layer f/f_crit to be comparable with the run's own.
-  const std::string set = " --set numerics.cells_across=8 --set closure.parameter_set=thesis";
+  // The runs and `rank` both use the default parameter set (dem-fit), so rank's mid-layer
+  // f/f_crit must match the run's own; with `--parameter-set thesis` it comes out 0.26 of it.
+  const std::string set = " --set numerics.cells_across=8";
   const std::string sw = (dir / "sw.csv").string(), js = (dir / "j6.json").string();
   ASSERT_EQ(run_cli("sweep --case tumbler --vary flow.rpm=6,12,18" + set + " --jobs 1 --quiet --no-plots --out " + sw).status, 0);
   const CliRun j = run_cli("--case tumbler --set flow.rpm=6" + set + " --json --quiet --no-plots --out " +
@@ -145,6 +145,9 @@ TEST_F(RankCli, BadInputExits2NamingFileLineAndWritesNothing) {
                              (dir / "r").string());
   EXPECT_EQ(few.status, 2);
   EXPECT_NE(few.out.find("2 measured point(s); a Spearman ranking needs at least 3"), std::string::npos) << few.out;
+  const CliRun set = run_cli("rank " + write("ok.csv", kTable) + " --parameter-set nosuch --out " + (dir / "r").string());
+  EXPECT_EQ(set.status, 2);
+  EXPECT_NE(set.out.find("unknown parameter set 'nosuch'; allowed: dem-fit, thesis"), std::string::npos) << set.out;
   EXPECT_FALSE(fs::exists(dir / "r.csv"));
   EXPECT_FALSE(fs::exists(dir / "r.png"));
 }

@@ -57,7 +57,10 @@ TEST(RankClosures, PrintedAndGeneralFormsAgainstHandValues) {
   const double buoy_general[] = {0.9479253237273049, 1.3405688489320613, 1.6418548224768679};
   const double drag_general[] = {2.6264863944151737, 3.714412680370349, 4.54920788051547};
   const double drag_mid_over_general[] = {1.1755541942596626, 1.6624846848265908, 2.036119591508429};
-  const RankResult r = rank_closures({drum_point(6, 0.40), drum_point(12, 0.30), drum_point(18, 0.35)});
+  RankOptions thesis;  // the hand values use the thesis' printed constants
+  thesis.parameter_set = "thesis";
+  const RankResult r = rank_closures({drum_point(6, 0.40), drum_point(12, 0.30), drum_point(18, 0.35)}, thesis);
+  EXPECT_EQ(r.parameter_set, "thesis");
   const ClosureRank& b = find(r, "buoyancy");
   const ClosureRank& d = find(r, "drag");
   for (int i = 0; i < 3; ++i) {
