@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "cli/default_folder.hpp"
 #include "core/case_paths.hpp"
 #include "dem/dem_case.hpp"
 #include "dem/lammps/export.hpp"
@@ -109,7 +110,12 @@ int run_dem() {
   raw.apply(overrides);
   const Case c = dem::load_dem_case(raw);
   std::string out = opt.out;
-  if (out.empty()) out = std::filesystem::path(path).stem().string() + "_dem.h5";
+  DefaultFolder folder;
+  if (out.empty()) {  // as continuum runs: a folder named after the case
+    const std::string stem = std::filesystem::path(path).stem().string();
+    folder.create(stem + "_out");
+    out = (folder.path / (stem + "_dem.h5")).string();
+  }
   check_destination(out, "--out");  // every destination before any work (exit 2)
   if (!opt.checkpoint.empty()) check_destination(opt.checkpoint, "--checkpoint");
   if (!opt.restart.empty() && !std::filesystem::exists(opt.restart))
@@ -150,7 +156,7 @@ const Commands::Registration reg({"dem", "run a DEM scene (cases/impact.toml, ..
                                     sub.add_option("--case", opt.case_name, "case NAME (cases/NAME.toml) or PATH");
                                     sub.add_flag("--list", opt.list, "list the DEM scenes and contact laws with their equations and parameters");
                                     sub.add_option("--set", opt.sets, "override a case key: --set table.key=value")->take_all();
-                                    sub.add_option("--out", opt.out, "HDF5 output file (default: <case>_dem.h5)");
+                                    sub.add_option("--out", opt.out, "HDF5 output file (default: <case>_out/<case>_dem.h5)");
                                     sub.add_flag("--json", opt.json, "print one JSON summary object on stdout");
                                     sub.add_flag("--quiet", opt.quiet, "no progress bar");
                                     sub.add_option("--threads", opt.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");

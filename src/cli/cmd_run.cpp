@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "cli/default_folder.hpp"
 #include "continuum/continuum_case.hpp"
 #include "continuum/runner.hpp"
 #include "core/case_paths.hpp"
@@ -23,23 +24,6 @@ void add_run_options(CLI::App& app, RunOptions& o, bool case_required) {
   app.add_flag("--no-plots", o.no_plots, "do not write PNG pictures");
 }
 
-namespace {
-// The default output folder; removed again if the run fails before anything was written to it.
-struct DefaultFolder {
-  std::filesystem::path path;
-  bool created = false;
-  void create(const std::string& name) {
-    path = name;
-    std::error_code ec;
-    created = std::filesystem::create_directory(path, ec);
-    if (ec) throw InputError("cannot create the output folder '" + name + "': " + ec.message() + " (give --out)");
-  }
-  ~DefaultFolder() {
-    std::error_code ec;
-    if (created && std::filesystem::is_empty(path, ec)) std::filesystem::remove(path, ec);
-  }
-};
-}  // namespace
 
 int run_continuum_case(const RunOptions& o) {
   const std::string path = resolve_case_path(o.case_name);

@@ -165,5 +165,16 @@ TEST_F(Outputs, DefaultOutputGoesIntoAFolderNamedAfterTheCase) {
   EXPECT_FALSE(fs::exists(dir_ / "shear_cell_out"));
 }
 
+TEST_F(Outputs, DemDefaultOutputGoesIntoAFolderNamedAfterTheCase) {
+  auto r = test::run_segflow("dem --case impact --quiet", dir_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(files(), (Strings{"impact_out", "impact_out/impact_dem.h5"}));
+  // Refused input leaves no empty default folder behind.
+  fs::remove_all(dir_ / "impact_out");
+  r = test::run_segflow("dem --case impact --quiet --set particle.d=-1", dir_);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(files().empty());
+}
+
 }  // namespace
 }  // namespace segflow
