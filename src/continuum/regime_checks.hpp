@@ -39,9 +39,9 @@ inline std::string free_fall_warning(const std::vector<double>& w_faces, double 
      << " > 1: faster than free fall over one grain, which no measurement shows (V_s ~ 1e-3...1e-1); the result is a "
         "property of the closure (" << closure_terms << "), not of the mixture (see models/NOTES.md, physics doubt 1)";
   if (closure_terms.find("Eq. 6-9") != std::string::npos)
-    os << "; the built-in DEM measures V_s = 0.02-0.09 for size intruders at r = 0.5-0.67 and fits A ~ 0.004 (full "
-          "gravity) to 0.008 (modified gravity) instead of 2.6 (validation/fit/size_intruder_check.md): try --set "
-          "closure.A=0.004";
+    os << "; Eq. 6-9 with the thesis' A = 2.6 overshoots segflow's DEM size intruders by orders of magnitude: the "
+          "default parameter set, dem-fit, fits the size term to them at r = 0.5-1 (models/parameter_sets/dem-fit.toml); "
+          "use closure.parameter_set = \"dem-fit\" and drop any explicit closure.A";
   return os.str();
 }
 
