@@ -70,39 +70,81 @@ set(SEGFLOW_SOURCE_CASES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/cases")
 include(GNUInstallDirs)
 set(SEGFLOW_INSTALL_CASES_DIR "${CMAKE_INSTALL_DATADIR}/segflow/cases")
 
-# segflow_core: all physics, numerics and I/O. Static, linked whole so that the
-# self-registering models (one file each) are never dropped by the linker.
-add_library(segflow_core STATIC)
-target_include_directories(segflow_core PUBLIC
+# What every layer compiles against: our include roots, the build's definitions, the Debian
+# libraries.
+add_library(segflow_base INTERFACE)
+target_include_directories(segflow_base INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${KLU_INCLUDE_DIR} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(segflow_core PUBLIC
+target_compile_definitions(segflow_base INTERFACE
   SEGFLOW_VERSION="${PROJECT_VERSION}"
   SEGFLOW_SOURCE_CASES_DIR="${SEGFLOW_SOURCE_CASES_DIR}"
   SEGFLOW_INSTALL_CASES_DIR="${SEGFLOW_INSTALL_CASES_DIR}"
   ${HDF5_DEFINITIONS})
-target_link_libraries(segflow_core PUBLIC
+target_link_libraries(segflow_base INTERFACE
   SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
   Eigen3::Eigen CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
   ${HDF5_C_LIBRARIES} PkgConfig::CAIRO OpenMP::OpenMP_CXX)
-target_compile_options(segflow_core PRIVATE -Wall -Wextra -Wpedantic)
 
 # The layers point one way (README, Layout): checked on every build, before anything compiles.
 add_custom_target(check_layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}
                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_layers.cmake
                   COMMENT "Checking that #include points one way between the layers")
-add_dependencies(segflow_core check_layers)
 
-add_library(segflow_core_whole INTERFACE)
-target_link_libraries(segflow_core_whole INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,segflow_core>")
-add_library(segflow::core ALIAS segflow_core_whole)
+# One static library per layer (cmake/layers.cmake), from every .cpp under its folders (a new file
+# is picked up without editing a list), linked to the layers below it that its row names.
+# segflow::NAME is what other targets link: whole-archive for the self-registering layers.
+include(cmake/layers.cmake)
+set(SEGFLOW_LIBRARY_LAYERS "")
+foreach(entry IN LISTS SEGFLOW_LAYERS)
+  segflow_layer_fields("${entry}" name folders deps whole)
+  if(name STREQUAL "cli")  # the executable, src/cli/CMakeLists.txt
+    continue()
+  endif()
+  set(sources "")
+  foreach(folder IN LISTS folders)
+    file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+    list(APPEND sources ${found})
+  endforeach()
+  add_library(segflow_${name} STATIC ${sources})
+  target_link_libraries(segflow_${name} PUBLIC segflow_base)
+  foreach(dep IN LISTS deps)
+    target_link_libraries(segflow_${name} PUBLIC segflow::${dep})
+  endforeach()
+  target_compile_options(segflow_${name} PRIVATE -Wall -Wextra -Wpedantic)
+  add_dependencies(segflow_${name} check_layers)
+  add_library(segflow_${name}_link INTERFACE)
+  if(whole)
+    target_link_libraries(segflow_${name}_link INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,segflow_${name}>")
+  else()
+    target_link_libraries(segflow_${name}_link INTERFACE segflow_${name})
+  endif()
+  add_library(segflow::${name} ALIAS segflow_${name}_link)
+  list(APPEND SEGFLOW_LIBRARY_LAYERS ${name})
+endforeach()
 
-# Each folder adds its own sources: touching one folder adds one piece.
-foreach(dir src/core src/time src/measure src/continuum src/io src/dem src/dem/scenes src/dem/contact src/dem/lammps models src/parallel)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
+add_subdirectory(models)        # the shipped parameter sets, compiled into segflow_models
+add_subdirectory(src/parallel)  # MPI for segflow_parallel, when OpenMPI is installed
+
+# The link check: each layer linked whole into a program with only the layers below it, so a
+# call that points up a layer fails here, at build time (cmake/link_check_main.cpp).
+foreach(name IN LISTS SEGFLOW_LIBRARY_LAYERS)
+  add_executable(segflow_link_check_${name} cmake/link_check_main.cpp)
+  set_target_properties(segflow_link_check_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/link_check)
+  get_target_property(_is_whole segflow_${name}_link INTERFACE_LINK_LIBRARIES)
+  if(_is_whole MATCHES "WHOLE_ARCHIVE")
+    target_link_libraries(segflow_link_check_${name} PRIVATE segflow::${name})
+  else()
+    target_link_libraries(segflow_link_check_${name} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,segflow_${name}>")
   endif()
 endforeach()
+
+# Every layer, for the executable, the tests and the validation programs.
+add_library(segflow_all INTERFACE)
+foreach(name IN LISTS SEGFLOW_LIBRARY_LAYERS)
+  target_link_libraries(segflow_all INTERFACE segflow::${name})
+endforeach()
+add_library(segflow::all ALIAS segflow_all)
 
 add_subdirectory(src/cli)
 

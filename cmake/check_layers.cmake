@@ -1,37 +1,22 @@
-# Build-time check that #include points one way between the layers (README "Layout"):
-#   core -> time, io -> models, measure, dem -> continuum -> cli
-# Run as `cmake -DROOT=<source dir> -P check_layers.cmake` (the `check_layers` target does this
-# on every build). A file may include headers of its own layer and of the layers listed for it;
-# anything else fails the build with file:line and the rule.
+# Build-time check that #include points one way between the layers (README "Layout"; the table is
+# cmake/layers.cmake). Run as `cmake -DROOT=<source dir> -P check_layers.cmake` (the `check_layers`
+# target does this on every build). A file may include headers of its own layer and of the layers
+# its row names; anything else fails the build with file:line and the rule. The link check
+# (segflow_link_check_*, CMakeLists.txt) catches what an include cannot show: a call upwards.
 cmake_minimum_required(VERSION 3.25)
-
-# layer;folders (relative to ROOT, comma-separated);layers it may include
-set(SEGFLOW_LAYERS
-  "core|src/core|"
-  "time|src/time|core"
-  "io|src/io|core"
-  "models|models|core"
-  "measure|src/measure|core,io"
-  "dem|src/dem|core,io,measure,models"
-  "continuum|src/continuum|core,time,io,models,measure"
-  "cli|src/cli|core,time,io,models,measure,dem,continuum")
+include(${CMAKE_CURRENT_LIST_DIR}/layers.cmake)
 
 # The include prefix that names each layer ("dem/engine.hpp" -> dem).
-set(_prefixes core time io models measure dem continuum cli)
+set(_prefixes "")
+foreach(entry IN LISTS SEGFLOW_LAYERS)
+  segflow_layer_fields("${entry}" layer folders allowed whole)
+  list(APPEND _prefixes ${layer})
+endforeach()
 
 set(_errors "")
 foreach(entry IN LISTS SEGFLOW_LAYERS)
-  string(REPLACE "|" ";" parts "${entry}")
-  list(GET parts 0 layer)
-  list(GET parts 1 folders)
-  list(LENGTH parts n)
-  set(allowed "")
-  if(n GREATER 2)
-    list(GET parts 2 allowed)
-  endif()
-  string(REPLACE "," ";" allowed "${allowed}")
+  segflow_layer_fields("${entry}" layer folders allowed whole)
   list(APPEND allowed ${layer})
-  string(REPLACE "," ";" folders "${folders}")
   foreach(folder IN LISTS folders)
     file(GLOB_RECURSE sources "${ROOT}/${folder}/*.cpp" "${ROOT}/${folder}/*.hpp" "${ROOT}/${folder}/*.h")
     foreach(src IN LISTS sources)

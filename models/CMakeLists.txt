@@ -1,7 +1,5 @@
-# One file per model; every .cpp here self-registers (segflow_core is linked whole-archive).
-file(GLOB SEGFLOW_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-target_sources(segflow_core PRIVATE ${SEGFLOW_MODEL_SOURCES})
-
+# The models layer's sources are globbed by the top CMakeLists.txt (cmake/layers.cmake); this
+# file adds only what is generated.
 # The shipped parameter sets (models/parameter_sets/NAME.toml, closure.parameter_set = "NAME")
 # are compiled in; editing one re-runs the configure step.
 file(GLOB SEGFLOW_PARAMETER_SETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/parameter_sets/*.toml)
@@ -13,4 +11,4 @@ foreach(set_file ${SEGFLOW_PARAMETER_SETS})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${set_file})
 endforeach()
 configure_file(parameter_sets_embedded.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/parameter_sets_embedded.cpp @ONLY)
-target_sources(segflow_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/parameter_sets_embedded.cpp)
+target_sources(segflow_models PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/parameter_sets_embedded.cpp)

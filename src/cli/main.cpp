@@ -1,5 +1,6 @@
-// segflow: thin command-line front end over segflow_core. Exit codes: 0 success, 2 bad usage or
-// input, 3 numerical failure or an output that could not be written (disk full).
+// segflow: thin command-line front end over the layer libraries (cmake/layers.cmake). Exit codes:
+// 0 success, 2 bad usage or input, 3 numerical failure or an output that could not be written
+// (disk full).
 #include <iostream>
 
 #include "cli/command.hpp"

@@ -2,7 +2,7 @@
 # bounds, mixing, fill, grid convergence, extremes, CLI outputs).
 file(GLOB SEGFLOW_CONTINUUM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(continuum_tests ${SEGFLOW_CONTINUUM_TEST_SOURCES})
-target_link_libraries(continuum_tests PRIVATE segflow::core GTest::gtest_main)
+target_link_libraries(continuum_tests PRIVATE segflow::all GTest::gtest_main)
 target_compile_definitions(continuum_tests PRIVATE SEGFLOW_BINARY="$<TARGET_FILE:segflow>" SEGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(continuum_tests segflow)
 include(GoogleTest)

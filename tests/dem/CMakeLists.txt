@@ -2,7 +2,7 @@
 # Kept under ~60 s in a Release build on 2 cores.
 file(GLOB SEGFLOW_DEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(segflow_dem_tests ${SEGFLOW_DEM_TEST_SOURCES})
-target_link_libraries(segflow_dem_tests PRIVATE segflow::core GTest::gtest_main)
+target_link_libraries(segflow_dem_tests PRIVATE segflow::all GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(segflow_dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dem)
 

@@ -2,7 +2,7 @@
 # Debian's lammps package (the `lmp` binary) and mpirun are installed.
 include(GoogleTest)
 add_executable(segflow_lammps_tests test_dump_reader.cpp)
-target_link_libraries(segflow_lammps_tests PRIVATE segflow::core GTest::gtest_main)
+target_link_libraries(segflow_lammps_tests PRIVATE segflow::all GTest::gtest_main)
 gtest_discover_tests(segflow_lammps_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS lammps)
 find_program(SEGFLOW_LMP lmp)
 find_program(SEGFLOW_MPIRUN mpirun)

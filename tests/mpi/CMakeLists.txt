@@ -3,7 +3,7 @@
 find_program(SEGFLOW_MPIRUN mpirun)
 if(SEGFLOW_MPIRUN AND SEGFLOW_HAVE_MPI)
   add_executable(segflow_mpi_tests test_mpi_sweep.cpp test_sweep_units.cpp)
-  target_link_libraries(segflow_mpi_tests PRIVATE segflow::core GTest::gtest_main)
+  target_link_libraries(segflow_mpi_tests PRIVATE segflow::all GTest::gtest_main)
   target_compile_definitions(segflow_mpi_tests PRIVATE SEGFLOW_BINARY="$<TARGET_FILE:segflow>"
                              SEGFLOW_MPIRUN="${SEGFLOW_MPIRUN}")
   add_dependencies(segflow_mpi_tests segflow)

@@ -2,7 +2,7 @@
 # reader and writer, and the CLI (through the built binary: inputs, errors, CSV/JSON/PNG output).
 file(GLOB SEGFLOW_RANK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(rank_tests ${SEGFLOW_RANK_TEST_SOURCES})
-target_link_libraries(rank_tests PRIVATE segflow::core GTest::gtest_main)
+target_link_libraries(rank_tests PRIVATE segflow::all GTest::gtest_main)
 target_compile_definitions(rank_tests PRIVATE SEGFLOW_BINARY="$<TARGET_FILE:segflow>"
                            SEGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(rank_tests segflow)

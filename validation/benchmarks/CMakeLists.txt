@@ -1,4 +1,4 @@
 add_executable(bench_shear_cell bench_shear_cell.cpp)
-target_link_libraries(bench_shear_cell PRIVATE segflow::core benchmark::benchmark)
+target_link_libraries(bench_shear_cell PRIVATE segflow::all benchmark::benchmark)
 add_executable(speed_accuracy_shear_cell speed_accuracy_shear_cell.cpp)
-target_link_libraries(speed_accuracy_shear_cell PRIVATE segflow::core)
+target_link_libraries(speed_accuracy_shear_cell PRIVATE segflow::all)

@@ -1,2 +1,2 @@
 add_executable(speed_accuracy_tumbler speed_accuracy_tumbler.cpp)
-target_link_libraries(speed_accuracy_tumbler PRIVATE segflow::core)
+target_link_libraries(speed_accuracy_tumbler PRIVATE segflow::all)
