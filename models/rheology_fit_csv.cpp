@@ -131,14 +131,18 @@ std::string rheology_csv(const RheologyData& data, const std::vector<std::string
       }
   std::string s;
   for (const auto& h : header) s += "# " + h + "\n";
-  for (std::size_t k = 0; k < cols.size(); ++k) s += (k ? "," : "") + cols[k];
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    if (k) s += ",";  // appended, not const char* + string: GCC 12 -Wrestrict false positive
+    s += cols[k];
+  }
   s += ",source\n";
   for (const auto& p : data.points) {
     for (std::size_t k = 0; k < cols.size(); ++k) {
       const double v = p.*csv_columns().at(cols[k]);
       char b[40];
       std::snprintf(b, sizeof b, "%.17g", v);
-      s += (k ? "," : "") + (std::isfinite(v) ? std::string(b) : std::string("nan"));
+      if (k) s += ",";
+      s += std::isfinite(v) ? std::string(b) : std::string("nan");
     }
     s += "," + p.source + "\n";
   }

@@ -1,13 +1,13 @@
 // `segflow sweep --case C --vary key=a:b:n [--vary key2=...]`: scale-up and sensitivity studies,
 // on threads, or over MPI ranks when started by mpirun (src/parallel/mpi_sweep.hpp).
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 
 #include "cli/command.hpp"
 #include "continuum/sweep.hpp"
 #include "core/case_paths.hpp"
+#include "io/atomic_file.hpp"
 #include "io/png_image.hpp"
 #include "parallel/mpi_sweep.hpp"
 
@@ -64,9 +64,7 @@ int sweep() {
           ? parallel::run_sweep_mpi(path, base, axes, rule, jobs_opt->count() ? jobs : 1, !quiet)
           : parallel::table_of(run_sweep(path, base, axes, jobs, !quiet, rule));
   if (!t.root) return t.exit_code;  // rank 0 writes and reports
-  const std::string tmp = out + ".tmp";
-  std::ofstream(tmp) << t.csv;
-  std::filesystem::rename(tmp, out);
+  write_text_atomically(out, t.csv);  // a full disk is exit 3 and leaves no file
   if (!no_plots) write_plot(t, path);
   std::cout << "sweep: " << t.ok.size() << " runs (" << t.failed << " failed) in " << t.wall_s << " s";
   if (parallel::launched_by_mpi()) std::cout << " on " << t.ranks << " MPI ranks (" << t.units << " work units)";

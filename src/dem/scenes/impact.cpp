@@ -58,7 +58,9 @@ nlohmann::json run(const Case& c, const SceneContext&, Hdf5File& out) {
   return j;
 }
 
-const SceneRegistry::Registration reg({"impact", "one sphere on a wall or two spheres: contact-law verification", declare, run});
+// One collision, too short to need a checkpoint (runs_in_time = false); no cross-key checks.
+const SceneRegistry::Registration reg(
+    {"impact", "one sphere on a wall or two spheres: contact-law verification", declare, run, false, {}});
 
 }  // namespace
 }  // namespace segflow::dem

@@ -1,19 +1,16 @@
 #include "dem/scenes/shear_cell/report.hpp"
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <tuple>
 #include <utility>
 
+#include "io/atomic_file.hpp"
+
 namespace segflow::dem::scenes::shear_cell {
 
 void write_series_csv(const Case& c, const std::string& key, const std::vector<Series>& S) {
-  const std::string path = c.str(key);
-  const std::string tmp = path + ".tmp";
-  std::ofstream f(tmp);
-  if (!f) c.fail(key, "cannot write '" + path + "'");
+  std::ostringstream f;
   for (std::size_t k = 0; k < S.size(); ++k) f << (k ? "," : "") << S[k].name << "[" << S[k].unit << "]";
   f << "\n";
   f.precision(9);
@@ -21,8 +18,7 @@ void write_series_csv(const Case& c, const std::string& key, const std::vector<S
     for (std::size_t k = 0; k < S.size(); ++k) f << (k ? "," : "") << S[k].v[r];
     f << "\n";
   }
-  f.close();
-  std::filesystem::rename(tmp, path);
+  write_text_atomically(c.str(key), f.str());  // a full disk is exit 3 and leaves no file
 }
 
 // Steady window: after the settle strain and the compaction, and after the warm-up that MSER
