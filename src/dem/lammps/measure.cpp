@@ -37,8 +37,7 @@ nlohmann::json measure_lammps(const Case& c, const std::vector<std::string>& dum
   const std::string kind = c.str("scene.kind");
   out.attr("/", "source", std::string("LAMMPS dumps, measured by segflow dem measure"));
   if (kind == "shear_cell") return measure_shear_cell(c, b, frames, out);
-  c.fail("scene.kind", "segflow dem measure reads LAMMPS dumps of: shear_cell (the tumbler's measurement is not "
-                       "yet shared by its scene)");
+  return measure_tumbler(c, b, frames, dumps.front(), out);  // build_scene admits these two
 }
 
 }  // namespace segflow::dem::lammps

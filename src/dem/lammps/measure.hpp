@@ -21,5 +21,7 @@ nlohmann::json measure_lammps(const Case& c, const std::vector<std::string>& dum
 // Per scene (measure_shear_cell.cpp, ...).
 struct BuiltScene;
 nlohmann::json measure_shear_cell(const Case& c, const BuiltScene& b, const std::vector<DumpFrame>& frames, Hdf5File& out);
+nlohmann::json measure_tumbler(const Case& c, const BuiltScene& b, const std::vector<DumpFrame>& frames,
+                               const std::string& first_dump, Hdf5File& out);
 
 }  // namespace segflow::dem::lammps

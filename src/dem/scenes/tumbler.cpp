@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <tuple>
 #include <utility>
@@ -24,6 +25,7 @@
 #include "dem/scene.hpp"
 #include "dem/scenes/probes.hpp"
 #include "dem/scenes/scene_common.hpp"
+#include "dem/scenes/tumbler_phase.hpp"
 #include "io/progress.hpp"
 
 namespace segflow::dem::scenes {
@@ -41,6 +43,8 @@ void declare(Schema& s) {
   s.add(real_key("tumbler.polydispersity", "-", 0.1, 0.0, 0.5, "diameters uniform in d(1 +- p) (both species)"));
   s.add(bool_key("tumbler.baffle", false, "one axial baffle (a radial row of wall particles)"));
   s.add(real_key("tumbler.baffle_length", "-", 0.5, 0.05, 1.0, "baffle length as a fraction of R"));
+  s.add(int_key("tumbler.phase_bins", 12, 1, 360,
+                "bins of the baffle angle over one revolution for the phase averages (one bin without a baffle)"));
   s.add(real_key("tumbler.settle_time", "s", 0.5, 0.0, 1e4, "settling at rest under gravity before rotating"));
   s.add(real_key("tumbler.revolutions", "-", 5.0, 0.0, 1e5, "revolutions to run after settling", true));
   s.add(int_key("tumbler.samples_per_revolution", 40, 4, 100000, "samples of IS, angle and layer per revolution"));
@@ -64,6 +68,8 @@ void declare(Schema& s) {
 
 struct Spec {
   double d = 0, factor = 0, d2 = 0, p = 0, R = 0, Lz = 0, omega = 0, g = 0, f2 = 0, dmax = 0, Fr = 0;
+  double baffle_len = 0;  // m, 0 without a baffle
+  int phases = 1;         // phase bins of the averages
   long N = 0;
   Material m1, m2, mw;
   std::vector<std::string> warnings;
@@ -88,6 +94,10 @@ Spec read_spec(const Case& c) {
   s.dmax = std::max(s.d, s.d2) * (1.0 + s.p);
   if (s.Lz < 2.0 * (s.dmax + 0.2 * s.dmax) + 0.01 * s.d)
     c.fail("tumbler.depth", "the periodic depth must exceed twice the interaction range (~2.4 d_max)");
+  if (c.boolean("tumbler.baffle")) {
+    s.baffle_len = c.real("tumbler.baffle_length") * s.R;
+    s.phases = static_cast<int>(c.integer("tumbler.phase_bins"));
+  }
   s.Fr = s.omega * s.omega * s.R / s.g;
   if (s.Fr < 1e-4 || s.Fr > 1e-2)
     s.warnings.push_back("Froude number w^2 R/g = " + std::to_string(s.Fr) +
@@ -97,7 +107,7 @@ Spec read_spec(const Case& c) {
 
 struct Drum {
   std::unique_ptr<Engine> eng;
-  std::vector<int> wall, ids;
+  std::vector<int> wall, ids, baffle;  // baffle: its particles (also in wall)
   std::vector<std::uint8_t> sp;  // per bed particle: 0 species 1, 1 species 2
   int grp = -1;
 };
@@ -118,7 +128,8 @@ void add_drum_wall(Drum& dr, const Case& c, const Spec& s) {
   if (c.boolean("tumbler.baffle")) {  // radial row at the bottom (angle -90 deg) at the start
     const double len = c.real("tumbler.baffle_length") * s.R;
     for (double r = s.R - rw; r > s.R - len; r -= 0.8 * dw)
-      for (int k = 0; k < nzw; ++k) dr.wall.push_back(eng.add_particle({0.0, -r, (k + 0.5) * s.Lz / nzw}, rw, 2));
+      for (int k = 0; k < nzw; ++k) dr.baffle.push_back(eng.add_particle({0.0, -r, (k + 0.5) * s.Lz / nzw}, rw, 2));
+    dr.wall.insert(dr.wall.end(), dr.baffle.begin(), dr.baffle.end());
   }
   MotionGroup rot;
   rot.axis = {0, 0, 1};
@@ -264,6 +275,20 @@ class Observer {
     v_box_min_ = 0.1 * a_box_ * a_box_ * s.Lz * phi_bed * 3.0 / (4.0 * M_PI);
   }
   std::size_t boxes() const { return grid_->size(); }
+  // The phase-average grid: 1 d columns over the drum's width, d/2 rows over its height, in the
+  // surface frame (the drum axis at eta = h).
+  PhaseLayout phase_layout() const {
+    PhaseLayout l;
+    l.phases = s_.phases;
+    l.columns = static_cast<int>(std::ceil(2.0 * s_.R / s_.d));
+    l.xi_half = 0.5 * l.columns * s_.d;
+    l.rows = static_cast<int>(std::ceil(2.0 * s_.R / (0.5 * s_.d)));
+    l.eta_lo = sec_.h - 0.25 * l.rows * s_.d;
+    l.eta_hi = sec_.h + 0.25 * l.rows * s_.d;
+    l.slice = s_.Lz;
+    l.phi_ref = phi_bed_;
+    return l;
+  }
   const TumblerBoxGrid& grid() const { return *grid_; }
   double box_size() const { return a_box_; }
 
@@ -352,6 +377,7 @@ struct Record {
   Frame last_frame{};
   double t_rot0 = 0.0;
   long done = 0;  // rotation steps taken
+  std::optional<PhaseAverage> phase;  // from the layer-averaging start on
 
   void save(SceneState& st) const {
     const std::pair<const char*, const std::vector<double>*> v[] = {
@@ -361,6 +387,7 @@ struct Record {
     const Frame& f = last_frame;
     st["frame"] = {f.o.x, f.o.y, f.o.z, f.ex.x, f.ex.y, f.ex.z, f.ey.x, f.ey.y, f.ey.z};
     st["rotation"] = {t_rot0, static_cast<double>(done)};
+    st["phase"] = phase->save();
   }
   void load(const SceneState& st) {
     auto get = [&](const char* k) {
@@ -378,26 +405,61 @@ struct Record {
     last_frame = {{f[0], f[1], f[2]}, {f[3], f[4], f[5]}, {f[6], f[7], f[8]}};
     t_rot0 = r[0];
     done = static_cast<long>(r[1]);
+    try {
+      phase->load(get("phase"));
+    } catch (const std::invalid_argument&) {
+      throw InputError("checkpoint: the tumbler's phase averages do not match the case (tumbler.phase_bins, size)");
+    }
   }
 };
 
 // Layer profile at the centre of the surface: downstream velocity in depth bins below the chord.
 constexpr double kLayerBin = 0.5, kLayerStrip = 2.0;  // in d
 
-void sample(const Drum& dr, const Spec& s, const Observer& obs, double t_layer0, Record& rec) {
+// The phase of the drum is the baffle's measured angle (the centroid of its particles, so a replayed
+// LAMMPS frame is phased by its own baffle), counted from its start at the bottom.
+void sample_phase(const Drum& dr, const Spec& s, const Frame& f, double IS, double angle, PhaseAverage& pa) {
+  const Engine& eng = *dr.eng;
+  const auto& x = eng.positions();
+  const auto& v = eng.velocities();
+  int p = 0;
+  double tip[2] = {kNaN, kNaN}, root[2] = {kNaN, kNaN};
+  if (!dr.baffle.empty()) {
+    Vec3 m{};
+    for (int i : dr.baffle) m += x[i];
+    const double th = std::atan2(m.y, m.x);
+    p = phase_bin(th + 0.5 * M_PI, s.phases);
+    const Vec3 dir{std::cos(th), std::sin(th), 0.0};
+    const Vec3 t = (s.R - s.baffle_len) * dir - f.o, r = s.R * dir - f.o;
+    tip[0] = dot(t, f.ex);
+    tip[1] = dot(t, f.ey);
+    root[0] = dot(r, f.ex);
+    root[1] = dot(r, f.ey);
+  }
+  pa.add_sample(p, IS, angle, tip[0], tip[1], root[0], root[1]);
+  for (long q = 0; q < s.N; ++q) {
+    const int i = dr.ids[q];
+    const Vec3 r = x[i] - f.o;
+    const double rr = eng.radii()[i];
+    pa.add_particle(p, dot(r, f.ex), dot(r, f.ey), dot(v[i], f.ex), dot(v[i], f.ey), 4.0 / 3.0 * M_PI * rr * rr * rr);
+  }
+}
+
+// t: time since the rotation started.
+void sample(const Drum& dr, const Spec& s, const Observer& obs, double t, double t_layer0, Record& rec) {
   const Surface sf = obs.surface();
   if (!sf.ok) return;
   const Frame f = obs.frame_of(sf);
   rec.last_frame = f;
   auto [in, nused] = obs.intensity(f, dr.sp, &rec.box_c_last);
   const Engine& eng = *dr.eng;
-  rec.ts.push_back(eng.time() - rec.t_rot0);
+  rec.ts.push_back(t);
   rec.IS.push_back(in.IS);
   rec.ISn.push_back(in.normalized);
   rec.Cmean.push_back(in.mean);
   rec.theta_s.push_back(std::atan(std::abs(sf.slope)) * 180.0 / M_PI);
   rec.used_boxes.push_back(static_cast<double>(nused));
-  if (eng.time() - rec.t_rot0 < t_layer0) return;
+  if (t < t_layer0) return;
   const double bin = kLayerBin * s.d, strip = kLayerStrip * s.d;
   const int nlb = static_cast<int>(rec.lay_u.size());
   const auto& x = eng.positions();
@@ -411,6 +473,7 @@ void sample(const Drum& dr, const Spec& s, const Observer& obs, double t_layer0,
     rec.lay_u[k] += dot(v[dr.ids[q]], f.ex);
     rec.lay_n[k] += 1;
   }
+  sample_phase(dr, s, f, in.IS, rec.theta_s.back(), *rec.phase);
 }
 
 // Rotation up to rot_steps, sampling every sample_every steps and at the end. Returns the record
@@ -427,7 +490,7 @@ Record rotate(Drum& dr, const Spec& s, const Observer& obs, long rot_steps, long
     rec.done += todo;
     const bool on_grid = rec.done % sample_every == 0;
     if (keep_regular && !on_grid) regular = rec;
-    sample(dr, s, obs, t_layer0, rec);
+    sample(dr, s, obs, eng.time() - rec.t_rot0, t_layer0, rec);
     if (keep_regular && on_grid && rec.done >= rot_steps) regular = rec;
     std::ostringstream det;
     det.precision(3);
@@ -514,10 +577,13 @@ void write_outputs(const Record& rec, const Observer& obs, const Layer& L, Hdf5F
   out.write("/tumbler/boxes/area", bc_a, "m^2", "exact box area");
   out.write("/tumbler/layer/depth", L.depth, "m", "depth below the free surface at its centre");
   out.write("/tumbler/layer/u", L.u, "m/s", "mean downstream velocity (strip of +-2 d about the chord centre)");
+  write_phase_average(*rec.phase, "/tumbler/phase", out);
 }
 
 struct Outcome {
   double fill = 0, phi_bed = 0, is_rand = kNaN, is_rand_sd = kNaN, T_rev = 0, wall_s = 0;
+  double t_end = 0;   // time since the rotation started at the last state
+  long replayed = 0;  // states measured in replay mode (0: the scene stepped itself)
   std::vector<std::string> warnings;
 };
 
@@ -537,16 +603,22 @@ nlohmann::json summary(const Record& rec, const Observer& obs, const Layer& L, c
   j["IS_normalized_final"] = rec.ISn.empty() ? kNaN : rec.ISn.back();
   j["IS_steady"] = pl.found ? pl.mean : kNaN;
   j["IS_steady_sd"] = pl.found ? pl.stddev : kNaN;
+  // Standard error of the plateau mean from 8 batch means (successive samples are correlated).
+  j["IS_steady_se"] = pl.found ? steady_average(rec.ts, rec.IS, pl.t_start).se : kNaN;
   j["IS_steady_window"] = {pl.t_start, pl.t_end};
   j["IS_random_mixing"] = o.is_rand;
   j["IS_random_mixing_sd"] = o.is_rand_sd;
   j["dynamic_angle"] = pth.found ? pth.mean : kNaN;
   j["dynamic_angle_sd"] = pth.found ? pth.stddev : kNaN;
+  j["dynamic_angle_se"] = pth.found ? steady_average(rec.ts, rec.theta_s, pth.t_start).se : kNaN;
   j["layer_thickness"] = L.delta;
   j["layer_shear_rate"] = L.gd;
   j["layer_shear_rate_se"] = L.gd_se;
   j["surface_speed"] = L.u_surf;
-  j["revolutions"] = (eng.time() - rec.t_rot0) / o.T_rev;
+  j["revolutions"] = o.t_end / o.T_rev;
+  if (o.replayed > 0) j["replayed_states"] = o.replayed;
+  j["IS_per_revolution"] = revolution_means(rec.ts, rec.IS, o.T_rev);
+  j["phase"] = phase_summary(*rec.phase);
   j["dt"] = eng.dt();
   j["dt_rayleigh"] = eng.time_step_estimate().rayleigh;
   j["dt_hertz"] = eng.time_step_estimate().hertz;
@@ -555,10 +627,21 @@ nlohmann::json summary(const Record& rec, const Observer& obs, const Layer& L, c
   j["wall_particles"] = static_cast<long>(dr.wall.size());
   j["wall_time"] = o.wall_s;
   j["stiffness_factor"] = s.factor;
-  j["units"] = {{"box_size", "m"}, {"dynamic_angle", "deg"}, {"dynamic_angle_sd", "deg"}, {"layer_thickness", "m"},
+  j["units"] = {{"box_size", "m"}, {"dynamic_angle", "deg"}, {"dynamic_angle_sd", "deg"}, {"dynamic_angle_se", "deg"}, {"layer_thickness", "m"},
                 {"layer_shear_rate", "1/s"}, {"surface_speed", "m/s"}, {"dt", "s"}, {"wall_time", "s"}};
   j["warnings"] = o.warnings;
   return j;
+}
+
+// Replay mode (SceneContext::replay): the states after the first come from the frame source.
+void replay_rotation(const SceneContext& ctx, Drum& dr, const Spec& s, const Observer& obs, double t_layer0,
+                     Record& rec, Outcome& o) {
+  double t = 0;
+  while (ctx.replay(*dr.eng, t)) {
+    sample(dr, s, obs, t, t_layer0, rec);
+    ++o.replayed;
+    o.t_end = t;
+  }
 }
 
 nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
@@ -572,6 +655,7 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   const double dt = eng.dt();
   SceneState st;
   if (!ctx.restart_from.empty()) {
+    if (ctx.replay) throw std::logic_error("tumbler: replay and restart exclude each other");
     st = read_checkpoint(eng, ctx.restart_from);
     if (!st.count("tumbler") || st["tumbler"].size() != 2)
       throw InputError("checkpoint '" + ctx.restart_from + "' holds no tumbler scene state");
@@ -585,7 +669,12 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   if (ctx.built && ctx.built(eng, {{"settle_steps", settle_steps}, {"rot_steps", rot_steps}, {"omega", s.omega},
                                    {"wall_group", dr.grp}, {"radius", s.R}, {"g", s.g}, {"sample_every", sample_every}}))
     return {};
-  for (long k = 0; k < settle_steps; ++k) {
+  double t_first = 0;  // replay: the settled bed is the first state
+  if (ctx.replay) {
+    if (!ctx.replay(eng, t_first)) throw InputError("tumbler replay: no state to measure");
+    o.replayed = 1;
+  }
+  for (long k = 0; !ctx.replay && k < settle_steps; ++k) {
     eng.step();
     if (k % 2000 == 0) bar.update(static_cast<double>(k) / std::max<long>(settle_steps + rot_steps, 1), "settling");
   }
@@ -596,22 +685,28 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   const int nlb = static_cast<int>(std::ceil(s.R / (kLayerBin * s.d)));
   rec.lay_u.assign(nlb, 0.0);
   rec.lay_n.assign(nlb, 0.0);
+  rec.phase.emplace(obs.phase_layout());
   const double t_layer0 = c.real("tumbler.layer_from_revolution") * o.T_rev;
   eng.motion_group(dr.grp).omega = s.omega;
   if (ctx.restart_from.empty()) {
     rec.t_rot0 = eng.time();
-    sample(dr, s, obs, t_layer0, rec);
+    sample(dr, s, obs, t_first, t_layer0, rec);
   } else {
     rec.load(st);
   }
-  const Record regular = rotate(dr, s, obs, rot_steps, sample_every, t_layer0, rec, bar, settle_steps,
-                                c.real("tumbler.revolutions"), !ctx.checkpoint_to.empty());
-  bar.finish();
-  if (!ctx.checkpoint_to.empty()) {
-    SceneState cs{{"tumbler", {o.phi_bed, o.fill}}};
-    regular.save(cs);
-    write_checkpoint(eng, ctx.checkpoint_to, cs);
+  if (ctx.replay) {
+    replay_rotation(ctx, dr, s, obs, t_layer0, rec, o);
+  } else {
+    const Record regular = rotate(dr, s, obs, rot_steps, sample_every, t_layer0, rec, bar, settle_steps,
+                                  c.real("tumbler.revolutions"), !ctx.checkpoint_to.empty());
+    o.t_end = eng.time() - rec.t_rot0;
+    if (!ctx.checkpoint_to.empty()) {
+      SceneState cs{{"tumbler", {o.phi_bed, o.fill}}};
+      regular.save(cs);
+      write_checkpoint(eng, ctx.checkpoint_to, cs);
+    }
   }
+  bar.finish();
   std::tie(o.is_rand, o.is_rand_sd) = random_mixing_is(c, dr, obs, rec.last_frame, rng);
   const Layer L = flowing_layer(rec, s.d);
   write_outputs(rec, obs, L, out);
