@@ -90,20 +90,31 @@ TEST(TumblerPhase, PeriodISWeighsEachPhaseOnce) {
   EXPECT_NEAR(pi.max, 0.4, 1e-15);
 }
 
-TEST(TumblerPhase, BaffleCutWhereItPiercesTheSurface) {
+// The layer of add_bed lies between eta = -1.5 (its base) and 1 (its surface) in every column. The
+// cut is found on 401 points along the baffle, so its ends are exact to one point's spacing.
+TEST(TumblerPhase, BaffleCutWhereItCrossesTheLayer) {
   PhaseAverage pa(unit_layout(2));
-  add_bed(pa, 0, 1.0, 0.1, -0.5, 3.0, 1.5, -4.0);  // tip, root: crosses eta = 1 at t = 5/7
+  add_bed(pa, 0, 1.0, 0.1, -0.5, 3.0, 1.5, -4.0);  // tip, root: xi = 1.5 - 2 t, eta = -4 + 7 t
   add_bed(pa, 0, 2.0, 0.1, -0.5, 3.0, 1.5, -4.0);
-  EXPECT_NEAR(pa.cut_xi(0), 1.5 - 2.0 * 5.0 / 7.0, 1e-12);
+  const BaffleCut c = pa.cut(0);  // inside for t in (2.5/7, 5/7)
+  EXPECT_TRUE(c.cuts());
+  EXPECT_NEAR(c.xi_from, 1.5 - 2.0 * 5.0 / 7.0, 2.0 / 400);
+  EXPECT_NEAR(c.xi_to, 1.5 - 2.0 * 2.5 / 7.0, 2.0 / 400);
+  EXPECT_NEAR(c.depth_fraction, 1.0, 2.0 * 7.0 / 400 / 2.5);  // it spans the whole 2.5 depth
   const auto b = pa.baffle(0);
   EXPECT_NEAR(b[0], -0.5, 1e-15);
   EXPECT_NEAR(b[3], -4.0, 1e-15);
-  PhaseAverage buried(unit_layout(1));  // tip below the surface: the layer flows over it
-  add_bed(buried, 0, 1.0, 0.1, 0.0, 0.0, 1.0, -4.0);
-  EXPECT_TRUE(std::isnan(buried.cut_xi(0)));
+  PhaseAverage half(unit_layout(1));  // upright from eta = -4 to 0 at xi = 0.5: 1.5 of the 2.5 depth
+  add_bed(half, 0, 1.0, 0.1, 0.5, 0.0, 0.5, -4.0);
+  EXPECT_NEAR(half.cut(0).depth_fraction, 0.6, 4.0 / 400 / 2.5);
+  EXPECT_NEAR(half.cut(0).xi_from, 0.5, 1e-12);
+  PhaseAverage buried(unit_layout(1));  // tip below the layer base: the layer flows over it
+  add_bed(buried, 0, 1.0, 0.1, 0.0, -2.0, 1.0, -4.0);
+  EXPECT_FALSE(buried.cut(0).cuts());
   PhaseAverage none(unit_layout(1));  // no baffle
   add_bed(none, 0, 1.0, 0.1);
-  EXPECT_TRUE(std::isnan(none.cut_xi(0)));
+  EXPECT_FALSE(none.cut(0).cuts());
+  EXPECT_TRUE(std::isnan(none.baffle(0)[0]));
 }
 
 TEST(TumblerPhase, SaveLoadRestoresEverySum) {

@@ -23,8 +23,12 @@ echo "uptime: $(uptime)"
 /usr/bin/time -f "segflow dem: wall %e s, cpu %U+%S s" nice -n 10 "$seg" dem --case tumbler_dem "${sets[@]}" --threads 1 \
   --quiet --json --out "$run/own.h5" > "$here/drum_segflow.json"
 "$seg" dem export --format lammps tumbler_dem "$run" "${sets[@]}" > /dev/null
+# RANKS = 1 runs plain lmp: on a loaded 2-core box two oversubscribed ranks are ~20x slower
+# (src/dem/lammps/NOTES.md); the deck is the same.
+launch=(mpirun -n "$ranks" --oversubscribe)
+[ "$ranks" = 1 ] && launch=()
 (cd "$run" && /usr/bin/time -f "lammps ($ranks ranks): wall %e s, cpu %U+%S s" nice -n 10 \
-  mpirun -n "$ranks" --oversubscribe lmp -in in.segflow -log log.lammps -screen none)
+  "${launch[@]}" lmp -in in.segflow -log log.lammps -screen none)
 "$seg" dem measure --lammps-dump "$run/dump.segflow" --case tumbler_dem "${sets[@]}" --json \
   --out "$run/lammps.h5" > "$here/drum_lammps.json"
 for k in IS_steady dynamic_angle; do

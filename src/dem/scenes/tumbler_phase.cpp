@@ -131,38 +131,39 @@ std::vector<double> PhaseAverage::baffle(int p) const {
   return {b[0] / b[4], b[1] / b[4], b[2] / b[4], b[3] / b[4]};
 }
 
-// Root to tip along the mean baffle: where it first rises above the phase's surface profile
-// (linear between column centres, constant beyond the outer ones), by bisection on that
-// piecewise-linear difference. Only a baffle whose root lies under the surface cuts the layer.
-double PhaseAverage::cut_xi(int p) const {
+// The mean baffle sampled from root to tip; the layer's surface and base at each point linear
+// between column centres (constant beyond the outer ones). The depth fraction is the eta extent
+// of the points inside the layer over the layer thickness at their mean xi, at most 1.
+BaffleCut PhaseAverage::cut(int p) const {
+  const double kN = std::numeric_limits<double>::quiet_NaN();
+  BaffleCut c{kN, kN, 0.0};
   const std::vector<double> b = baffle(p);
-  if (!std::isfinite(b[0])) return kNaN;
+  if (!std::isfinite(b[0])) return c;
   const PhaseLayer L = layer(p);
-  auto surf = [&](double x) {
+  auto at = [&](const std::vector<double>& v, double x) {
     const double f = std::clamp((x + l_.xi_half) / cell_width() - 0.5, 0.0, l_.columns - 1.0);
-    const int i = std::min(static_cast<int>(f), l_.columns - 2 < 0 ? 0 : l_.columns - 2);
-    const double t = l_.columns > 1 ? f - i : 0.0;
-    const double a = L.surface[i], c = l_.columns > 1 ? L.surface[i + 1] : a;
-    return (1 - t) * a + t * c;
+    const int i = std::min(static_cast<int>(f), std::max(0, l_.columns - 2));
+    const double t = f - i;
+    return t > 0 ? (1 - t) * v[i] + t * v[i + 1] : v[i];
   };
-  auto gap = [&](double t) {  // > 0: this point of the baffle is above the surface
-    const double x = b[2] + t * (b[0] - b[2]), y = b[3] + t * (b[1] - b[3]);
-    return y - surf(x);
-  };
-  if (!(gap(0.0) < 0)) return kNaN;
   constexpr int kScan = 400;
-  double lo = 0;
-  for (int s = 1; s <= kScan; ++s) {
-    const double t = static_cast<double>(s) / kScan;
-    if (!std::isfinite(gap(t))) return kNaN;
-    if (gap(t) >= 0) {
-      double hi = t;
-      for (int it = 0; it < 60; ++it) (gap(0.5 * (lo + hi)) >= 0 ? hi : lo) = 0.5 * (lo + hi);
-      return b[2] + hi * (b[0] - b[2]);
-    }
-    lo = t;
+  double eta_lo = INFINITY, eta_hi = -INFINITY, xi_sum = 0;
+  int n = 0;
+  for (int k = 0; k <= kScan; ++k) {
+    const double t = static_cast<double>(k) / kScan;
+    const double x = b[2] + t * (b[0] - b[2]), y = b[3] + t * (b[1] - b[3]);
+    const double s = at(L.surface, x), th = at(L.thickness, x);
+    if (!(std::isfinite(s) && std::isfinite(th)) || y >= s || y <= s - th) continue;
+    c.xi_from = n == 0 ? x : std::min(c.xi_from, x);
+    c.xi_to = n == 0 ? x : std::max(c.xi_to, x);
+    eta_lo = std::min(eta_lo, y);
+    eta_hi = std::max(eta_hi, y);
+    xi_sum += x;
+    ++n;
   }
-  return kNaN;
+  if (n == 0) return c;
+  c.depth_fraction = std::min(1.0, (eta_hi - eta_lo) / at(L.thickness, xi_sum / n));
+  return c;
 }
 
 PeriodIS PhaseAverage::period_is() const {

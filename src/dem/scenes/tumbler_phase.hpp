@@ -41,6 +41,14 @@ struct PhaseLayer {
   std::vector<double> flux;      // downstream solid flux above the layer base, m^2/s
 };
 
+// Where the baffle crosses the phase's flowing layer (between its surface and its base): the xi
+// range of the baffle's points inside it, and the share of the local layer depth the baffle
+// spans there (1: the layer is cut through). NaN, 0: the baffle does not touch the layer.
+struct BaffleCut {
+  double xi_from = 0, xi_to = 0, depth_fraction = 0;
+  bool cuts() const { return depth_fraction > 0; }
+};
+
 struct PeriodIS {
   double mean = 0, min = 0, max = 0;  // over the phase bins holding samples (equal weight each)
   int phases_used = 0;
@@ -70,10 +78,9 @@ class PhaseAverage {
   PhaseLayer layer(int p) const;
   double is_mean(int p) const;
   double angle_mean(int p) const;
-  // Mean baffle tip and root (xi, eta) in phase p; where the baffle crosses the phase's surface
-  // profile, going from root to tip (NaN: it stays below it, the layer is not cut).
+  // Mean baffle tip and root (xi, eta) in phase p, and where it crosses the phase's layer.
   std::vector<double> baffle(int p) const;
-  double cut_xi(int p) const;
+  BaffleCut cut(int p) const;
   PeriodIS period_is() const;
 
   // Checkpoint: every sum, flat; load checks the size against the layout.

@@ -27,7 +27,8 @@ void write_phase_average(const PhaseAverage& pa, const std::string& g, Hdf5File&
     n.push_back(static_cast<double>(pa.samples(p)));
     is.push_back(pa.is_mean(p));
     ang.push_back(pa.angle_mean(p));
-    cut.push_back(pa.cut_xi(p));
+    const BaffleCut bc = pa.cut(p);
+    cut.insert(cut.end(), {bc.xi_from, bc.xi_to, bc.depth_fraction});
     const PhaseLayer L = pa.layer(p);
     surf.insert(surf.end(), L.surface.begin(), L.surface.end());
     thick.insert(thick.end(), L.thickness.begin(), L.thickness.end());
@@ -42,7 +43,8 @@ void write_phase_average(const PhaseAverage& pa, const std::string& g, Hdf5File&
   out.write(g + "/samples", n, "-", "samples per phase bin (bin p: baffle angle in [p, p+1) 360/P deg from the bottom)");
   out.write(g + "/IS", is, "-", "mean IS of the phase's samples");
   out.write(g + "/dynamic_angle", ang, "deg", "mean fitted surface angle of the phase's samples");
-  out.write(g + "/cut_xi", cut, "m", "where the baffle pierces the phase's free surface (NaN: not cut)");
+  out.write(g + "/cut", cut, P, 3, "m, m, -",
+            "baffle inside the flowing layer: xi from, xi to, share of the layer depth it spans (0: untouched)");
   out.write(g + "/baffle", baf, P, 4, "m", "mean baffle tip xi, tip eta, root xi, root eta per phase");
   out.write(g + "/surface", surf, P, C, "m", "eta of the free surface (phi = phi_bed/2) per phase and column");
   out.write(g + "/layer_thickness", thick, P, C, "m", "surface to the first u <= 0 below it, per phase and column");
@@ -55,24 +57,34 @@ void write_phase_average(const PhaseAverage& pa, const std::string& g, Hdf5File&
 nlohmann::json phase_summary(const PhaseAverage& pa) {
   const PhaseLayout& l = pa.layout();
   const int ic = centre_column(pa);
-  std::vector<double> n, is, ang, cut, thick, flux, surf;
+  std::vector<double> n, is, ang, thick, flux, surf;
+  nlohmann::json cuts = nlohmann::json::array(), prof_s = cuts, prof_t = cuts, prof_q = cuts, baf = cuts;
   for (int p = 0; p < l.phases; ++p) {
     const PhaseLayer L = pa.layer(p);
     n.push_back(static_cast<double>(pa.samples(p)));
     is.push_back(pa.is_mean(p));
     ang.push_back(pa.angle_mean(p));
-    cut.push_back(pa.cut_xi(p));
+    const BaffleCut bc = pa.cut(p);
+    cuts.push_back({{"xi_from", num(bc.xi_from)}, {"xi_to", num(bc.xi_to)}, {"depth_fraction", bc.depth_fraction}});
     thick.push_back(L.thickness[ic]);
     flux.push_back(L.flux[ic]);
     surf.push_back(L.surface[ic]);
+    prof_s.push_back(nums(L.surface));
+    prof_t.push_back(nums(L.thickness));
+    prof_q.push_back(nums(L.flux));
+    baf.push_back(nums(pa.baffle(p)));
   }
+  std::vector<double> xi;
+  for (int i = 0; i < l.columns; ++i) xi.push_back(pa.xi_centre(i));
   const PeriodIS pi = pa.period_is();
   nlohmann::json j;
   j["bins"] = l.phases;
   j["samples"] = nums(n);
   j["IS"] = nums(is);
   j["dynamic_angle"] = nums(ang);
-  j["cut_xi"] = nums(cut);
+  j["cut"] = cuts;
+  j["baffle_tip_root"] = baf;  // per phase: tip xi, tip eta, root xi, root eta (m)
+  j["profiles"] = {{"xi", nums(xi)}, {"surface", prof_s}, {"layer_thickness", prof_t}, {"layer_flux", prof_q}};
   j["centre_xi"] = num(pa.xi_centre(ic));
   j["layer_thickness_centre"] = nums(thick);
   j["layer_flux_centre"] = nums(flux);
