@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Regenerates the DEM references of the regression matrix (issue 12 §2), one point at a time on
+# one thread, in the order of points.csv, and commits each reference as it finishes. A validation
+# run, not CI: ~1 h of one core at the time of writing (each reference records its CPU time).
+#   nice -n 10 validation/matrix/run_dem.sh [build/segflow] [--force] [--no-commit] [ID ...]
+# Skips points whose validation/matrix/dem/ID.json exists unless --force. points.csv is re-read
+# before every point, so a point's row can be edited while the queue runs.
+# Needs h5dump (Debian hdf5-tools) for validation/tumbler_dem/make_reference.py.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+exe=$root/build/segflow
+force=0; commit=1; only=()
+for a in "$@"; do
+  case $a in
+    --force) force=1 ;;
+    --no-commit) commit=0 ;;
+    */segflow) exe=$(readlink -f "$a") ;;
+    *) only+=("$a") ;;
+  esac
+done
+work=${MATRIX_WORK:-/tmp/segflow_matrix_dem}
+mkdir -p "$work" "$here/dem"
+ids=$(tail -n +2 "$here/points.csv" | cut -d, -f1)
+for id in $ids; do
+  if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " =~ " $id " ]]; then continue; fi
+  out=$here/dem/$id.json
+  if [ -e "$out" ] && [ $force = 0 ]; then continue; fi
+  row=$(grep "^$id," "$here/points.csv")
+  IFS=, read -r _ _ rpm _ n x r rho1 rho2 revs dt _ <<<"$row"
+  sets=(--set tumbler.rpm=$rpm --set tumbler.particles=$n --set tumbler.species2_fraction=$x
+        --set species2.d_ratio=$r --set material.rho=$rho1 --set species2.rho=$rho2
+        --set tumbler.revolutions=$revs --set dem.dt=$dt)
+  cmd="OMP_NUM_THREADS=1 segflow dem --case cases/matrix_dem.toml --json --threads 1 --quiet ${sets[*]} --out $id.h5"
+  echo "$(date -u +%FT%TZ) start $id: $cmd"
+  start=$(date -u +%FT%TZ)
+  ( cd "$root" && OMP_NUM_THREADS=1 /usr/bin/time -f "%U %S" -o "$work/$id.time" \
+      "$exe" dem --case cases/matrix_dem.toml --json --threads 1 --quiet "${sets[@]}" \
+      --out "$work/$id.h5" > "$work/$id.json" 2> "$work/$id.err" )
+  end=$(date -u +%FT%TZ)
+  cpu=$(awk '{print $1 + $2}' "$work/$id.time")
+  python3 "$root/validation/tumbler_dem/make_reference.py" --json "$work/$id.json" --h5 "$work/$id.h5" \
+      --command "$cmd" --commit "$(git -C "$root" rev-parse HEAD)" --start "$start" --end "$end" \
+      --cpu-seconds "$cpu" --case-file cases/matrix_dem.toml --out "$out.tmp"
+  mv "$out.tmp" "$out"
+  echo "$(date -u +%FT%TZ) done $id: cpu $cpu s"
+  if [ $commit = 1 ]; then
+    for try in 1 2 3 4 5 6; do
+      if git -C "$root" add "$out" && git -C "$root" commit -q -m "matrix DEM reference $id (cpu $cpu s)" -- "$out"; then break; fi
+      sleep 10
+    done
+  fi
+done
