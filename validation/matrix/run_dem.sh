@@ -36,7 +36,7 @@ for id in $ids; do
   start=$(date -u +%FT%TZ)
   ( cd "$root" && OMP_NUM_THREADS=1 /usr/bin/time -f "%U %S" -o "$work/$id.time" \
       "$exe" dem --case cases/matrix_dem.toml --json --threads 1 --quiet "${sets[@]}" \
-      --out "$work/$id.h5" > "$work/$id.json" 2> "$work/$id.err" )
+      --out "$work/$id.h5" --checkpoint "$work/$id.ckpt.h5" > "$work/$id.json" 2> "$work/$id.err" )
   end=$(date -u +%FT%TZ)
   cpu=$(awk '{print $1 + $2}' "$work/$id.time")
   python3 "$root/validation/tumbler_dem/make_reference.py" --json "$work/$id.json" --h5 "$work/$id.h5" \
