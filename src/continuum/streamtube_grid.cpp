@@ -12,12 +12,20 @@ constexpr std::size_t kRadiusTable = 4097;
 }  // namespace
 
 StreamtubeGrid::StreamtubeGrid(const DrumSection& sec, double delta0, double omega, std::size_t cells_along,
-                               std::size_t cells_across)
+                               std::size_t cells_across, LayerExchange::Kind exchange)
     : sec_(sec), delta0_(delta0), omega_(omega), nx_(cells_along), ny_(cells_across), nb_(cells_along / 2) {
   if (ny_ < 1 || nx_ % (2 * ny_) != 0)
     throw std::invalid_argument("streamtube grid: cells_along (" + std::to_string(nx_) + ") must be a multiple of 2 x cells_across (" +
                                 std::to_string(ny_) + ")");
   if (!(delta0_ > 0.0) || !(omega_ > 0.0)) throw std::invalid_argument("streamtube grid: delta0 and omega must be > 0");
+  if (exchange != LayerExchange::ThinLayer) {
+    ex_ = LayerExchange(exchange, delta0_ / sec_.L, sec_.h / sec_.L);
+    // Tube 0 must meet the bottom inside the last column: s_1 = s_b(1 - 1/M) > 0.
+    if (!(ex_.xi_clipped() > 1.0 - 1.0 / static_cast<double>(ny_)))
+      throw std::invalid_argument("mass-consistent layer exchange: the layer leaves the drum at |xi| = " +
+                                  std::to_string(ex_.xi_clipped()) + ", inside the last streamtube (fewer cells_across, "
+                                  "a thinner layer or the thin-layer exchange)");
+  }
   build_layer();
   build_bands();
 }
@@ -51,6 +59,10 @@ void StreamtubeGrid::build_bands() {
 double StreamtubeGrid::delta(double xi) const { return delta0_ * std::sqrt(std::max(0.0, 1.0 - xi * xi)); }
 
 double StreamtubeGrid::stream_s(double xi, double y) const {
+  if (!ex_.thin()) {
+    const double dl = delta(xi), u = dl > 0.0 ? (y + dl) / dl : 1.0;
+    return ex_.s_bottom(xi) * (1.0 - u * u);
+  }
   const double u = (y + delta(xi)) / delta0_;
   return (1.0 - xi * xi) - u * u;
 }
@@ -59,6 +71,12 @@ double StreamtubeGrid::streamline_y(double xi, std::size_t t) const {
   // 1 - xi^2 - s_t = u_t^2 - xi^2, factored so that it is exactly 0 where the streamline meets
   // the bottom at a column face.
   const double u = u_f_[t], a = std::abs(xi);
+  if (!ex_.thin()) {
+    // y + delta = delta sqrt(1 - s_t / s_b(xi)); exactly 0 at the face |xi| = u_t, where s_b = s_t.
+    if (t == 0) return 0.0;
+    const double sb = ex_.s_bottom(a), dl = delta(xi);
+    return sb > s_f_[t] ? -dl + dl * std::sqrt(1.0 - s_f_[t] / sb) : -dl;
+  }
   return -delta(xi) + delta0_ * std::sqrt(std::max(0.0, (u - a) * (u + a)));
 }
 
@@ -77,6 +95,7 @@ double StreamtubeGrid::orbit_radius(double x, double y) const {
       // The streamline psi = const through (xi, eta) leaves the layer at xi_e with
       // 1 - xi_e^2 = (1 - xi^2)(1 - (1 + eta)^2).
       const double eta = y / dl;
+      if (!ex_.thin()) return interface_radius(ex_.xi_of(ex_.s_bottom(xi) * (1.0 - (1.0 + eta) * (1.0 + eta))));
       const double xe = std::sqrt(std::max(0.0, 1.0 - (1.0 - xi * xi) * (1.0 - (1.0 + eta) * (1.0 + eta))));
       return interface_radius(xe);
     }
@@ -91,8 +110,8 @@ StreamtubeGrid::Source StreamtubeGrid::locate(double x, double y) const {
     if (y >= -dl && dl > 0.0) {
       const auto i = static_cast<std::size_t>(std::clamp((xi + 1.0) * static_cast<double>(nb_), 0.0, static_cast<double>(nx_ - 1)));
       // s_t = 1 - (1 - t/M)^2 inverts to t = M (1 - sqrt(1 - s)).
-      const double s = std::clamp(stream_s(xi, y), 0.0, 1.0);
-      const double tf = static_cast<double>(ny_) * (1.0 - std::sqrt(1.0 - s));
+      const double s = std::clamp(stream_s(xi, y), 0.0, s_f_[ny_]);  // s_f_[M] = s_b(0): 1 for the thin layer
+      const double tf = static_cast<double>(ny_) * (1.0 - (ex_.thin() ? std::sqrt(1.0 - s) : ex_.xi_of(s)));
       const auto t = std::min(ncol_[i] - 1, static_cast<std::size_t>(std::max(0.0, tf)));
       src.kind = Source::Layer;
       src.cell = cell(i, ncol_[i] - 1 - t);
@@ -141,7 +160,7 @@ void StreamtubeGrid::build_layer() {
   u_f_.resize(M + 1);
   for (std::size_t t = 0; t <= M; ++t) {
     u_f_[t] = static_cast<double>(M - t) / static_cast<double>(M);
-    s_f_[t] = 1.0 - u_f_[t] * u_f_[t];
+    s_f_[t] = ex_.thin() ? 1.0 - u_f_[t] * u_f_[t] : ex_.s_bottom(u_f_[t]);
   }
   // Column face i at |xi| = q / nb: the layer bottom there is s_b = 1 - xi^2, which is exactly
   // s_{M - q/r} when the face is a crossing. Tubes present at the face: t r < nb - q.
@@ -150,7 +169,7 @@ void StreamtubeGrid::build_layer() {
     const std::size_t q = q_of(i);
     if (q % r == 0) return s_f_[M - q / r];
     const double x = static_cast<double>(q) / static_cast<double>(nb_);
-    return 1.0 - x * x;
+    return ex_.thin() ? 1.0 - x * x : ex_.s_bottom(x);
   };
   auto tubes_at_face = [&](std::size_t i) { return (nb_ - q_of(i) + r - 1) / r; };
   ncol_.resize(nx_);
@@ -180,7 +199,8 @@ void StreamtubeGrid::build_layer() {
     for (std::size_t j = 0; j < ncol_[i]; ++j) {
       const std::size_t t = tube(i, j);
       cell_measure_[cell(i, j)] =
-          delta0_ * (clipped(xi_f_[i], xi_f_[i + 1], u_f_[t]) - clipped(xi_f_[i], xi_f_[i + 1], u_f_[t + 1]));
+          ex_.thin() ? delta0_ * (clipped(xi_f_[i], xi_f_[i + 1], u_f_[t]) - clipped(xi_f_[i], xi_f_[i + 1], u_f_[t + 1]))
+                     : cell_area_numeric(xi_f_[i], xi_f_[i + 1], t);
       if (!(cell_measure_[cell(i, j)] > 0.0)) throw std::logic_error("tumbler: empty streamtube cell");
     }
 
@@ -226,6 +246,30 @@ void StreamtubeGrid::build_layer() {
       }
       K_face_[vface(i, j)] = K;
     }
+}
+
+}  // namespace segflow
+
+namespace segflow {
+
+double StreamtubeGrid::cell_area_numeric(double xi0, double xi1, std::size_t t) const {
+  // integral over [xi0, xi1] of y_t - y_{t+1} (area / L). The integrand has sqrt end points where
+  // a streamline meets the bottom (column faces) and at the chord ends; xi = xi0 + (xi1 - xi0)
+  // (3v^2 - 2v^3) makes it smooth in v, then 8 x 8-point Gauss-Legendre.
+  static const double gx[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+                               0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+  static const double gw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+                               0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+  constexpr int parts = 8;
+  double sum = 0.0;
+  for (int p = 0; p < parts; ++p)
+    for (int g = 0; g < 8; ++g) {
+      const double v = (p + 0.5 * (1.0 + gx[g])) / parts, dv = 0.5 * gw[g] / parts;
+      const double xi = xi0 + (xi1 - xi0) * v * v * (3.0 - 2.0 * v);
+      const double dxi = (xi1 - xi0) * 6.0 * v * (1.0 - v) * dv;
+      sum += (streamline_y(xi, t) - streamline_y(xi, t + 1)) * dxi;
+    }
+  return sum;
 }
 
 }  // namespace segflow

@@ -23,10 +23,16 @@
 // tau = 2 phi / omega, phi = atan2(x, delta(x) + h), the half angle of the circle about the axis
 // through the exit point. For fill > 1/2 the circles of radius r < |h| - delta0 never meet the
 // layer: the core.
+//
+// The layer-bed exchange (continuum/layer_exchange.hpp) generalises 1 - xi^2 to s_b(xi): tube t
+// is bounded by s_t = s_b(1 - t/M) and y = -delta + delta sqrt(1 - s/s_b(xi)); the thin-layer
+// exchange keeps the closed forms above (bit for bit), the mass-consistent one integrates the
+// cell areas numerically.
 #pragma once
 #include <cstddef>
 #include <vector>
 
+#include "continuum/layer_exchange.hpp"
 #include "measure/tumbler_boxes.hpp"
 
 namespace segflow {
@@ -36,7 +42,8 @@ class StreamtubeGrid {
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
   // cells_along must be a multiple of 2 cells_across (throws std::invalid_argument otherwise).
-  StreamtubeGrid(const DrumSection& sec, double delta0, double omega, std::size_t cells_along, std::size_t cells_across);
+  StreamtubeGrid(const DrumSection& sec, double delta0, double omega, std::size_t cells_along, std::size_t cells_across,
+                 LayerExchange::Kind exchange = LayerExchange::ThinLayer);
 
   // Where the concentration of a point of the filled region comes from.
   struct Source {
@@ -49,6 +56,8 @@ class StreamtubeGrid {
   const DrumSection& section() const { return sec_; }
   double delta0() const { return delta0_; }
   double omega() const { return omega_; }
+  const LayerExchange& exchange() const { return ex_; }
+  double shear_factor(double xi) const { return ex_.shear_factor(xi); }  // gamma_dot_eff / gamma_dot
   std::size_t cells_along() const { return nx_; }
   std::size_t cells_across() const { return ny_; }
   std::size_t bands() const { return nb_; }
@@ -98,9 +107,11 @@ class StreamtubeGrid {
  private:
   void build_layer();
   void build_bands();
+  double cell_area_numeric(double xi0, double xi1, std::size_t t) const;
 
   DrumSection sec_;
   double delta0_ = 0.0, omega_ = 0.0;
+  LayerExchange ex_;
   std::size_t nx_ = 0, ny_ = 0, nb_ = 0, n_layer_ = 0;
   std::vector<double> xi_f_, xi_c_, dxi_, s_f_, u_f_;  // streamlines s_t = 1 - u_t^2
   std::vector<std::size_t> ncol_, off_;

@@ -66,7 +66,7 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in, TumblerSettings settings
       diffusion_(in.diffusion),
       warnings_(in.warnings),
       set_(std::move(settings)),
-      grid_(set_.sec, set_.delta0, set_.omega, set_.cells_along, set_.cells_across),
+      grid_(set_.sec, set_.delta0, set_.omega, set_.cells_along, set_.cells_across, set_.exchange),
       weights_(mass_weights_of(grid_)),
       initial_(balanced_initial(grid_, set_, mix_.c0, weights_)),
       c_init_(initial_.state()),
@@ -106,9 +106,9 @@ void TumblerProblem::build_faces() {
       FlowState& s = face_state_[grid_.vface(i, j)];
       const double depth_y = j == 0 ? grid_.delta(xi_c[i]) : -grid_.streamline_y(xi_c[i], ncol[i] - j);
       s.c = mix_.c0;
-      s.shear_rate = gdot;
+      s.shear_rate = gdot * grid_.shear_factor(xi_c[i]);  // 1 unless flow.layer_exchange = mass-consistent
       s.pressure = set_.packing * rho_ * g_n * std::max(depth_y, 0.5 * d_);
-      s.inertia = gdot * d_ * std::sqrt(rho_ / s.pressure);
+      s.inertia = s.shear_rate * d_ * std::sqrt(rho_ / s.pressure);
       s.g_n = g_n;
       s.tan_theta = std::tan(set_.theta);
       if (j == 0 || j == ncol[i]) continue;  // no segregation or diffusion through the surface or the layer bottom
@@ -309,7 +309,8 @@ nlohmann::json TumblerProblem::regime() const {
                       {"cell_Peclet", Pe_ / static_cast<double>(grid_.cells_across())},
                       {"w_s_mid_m_per_s", w},
                       {"D_mid_m2_per_s", D},
-                      {"shear_rate_mid_1_per_s", gdot},
+                      {"shear_rate_mid_1_per_s", face_state_[mid].shear_rate},
+                      {"layer_exchange", LayerExchange::name(set_.exchange)},
                       {"shear_rate_source", set_.shear_rate_given ? "given (flow.shear_rate)" : "Eq. 3-3, M = 1.36 unless set"},
                       {"pressure_mid_Pa", face_state_[mid].pressure},
                       {"rotation_rad_per_s", omega},

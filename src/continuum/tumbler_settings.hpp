@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "continuum/layer_exchange.hpp"
 #include "measure/tumbler_boxes.hpp"
 
 namespace segflow {
@@ -23,6 +24,7 @@ struct TumblerSettings {
   double shear_rate = 0.0;                    // 1/s
   bool shear_rate_given = false;              // false: Eq. 3-3
   double delta0 = 0.0;                        // m, L sqrt(omega / gamma_dot)
+  LayerExchange::Kind exchange = LayerExchange::ThinLayer;  // flow.layer_exchange (physics.md §8 D2)
   std::size_t cells_along = 0, cells_across = 0;
   double max_step = 0.0;                      // s, one revolution / numerics.history_per_revolution
   std::string initial_state, layout;

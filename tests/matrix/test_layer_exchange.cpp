@@ -1,0 +1,105 @@
+// The mass-consistent layer-bed exchange of the tumbler (physics.md §8 D2,
+// continuum/layer_exchange.hpp) on the streamtube grid alone: the layer still tiles the half
+// ellipse, the discrete flow is divergence-free, the bed bands carry the bed's solid-body flux,
+// and the bed volume the delay line implies (sum Q tau) is the geometric bed area, where the
+// thin-layer exchange overstates it by O(delta0/L).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "continuum/streamtube_grid.hpp"
+
+using namespace segflow;
+
+namespace {
+
+constexpr double kOmega = 2.0 * M_PI * 10.0 / 60.0;  // 10 RPM
+
+StreamtubeGrid grid(double fill, LayerExchange::Kind k, std::size_t ny = 28, double delta0 = 0.007) {
+  return StreamtubeGrid(DrumSection::from_fill(0.03, fill), delta0, kOmega, 2 * ny, ny, k);
+}
+
+// Model volume (per unit length): layer cells + sum of the bands' Q tau.
+double model_area(const StreamtubeGrid& g) {
+  double a = 0.0;
+  for (double m : g.cell_measure()) a += m * g.section().L;
+  for (std::size_t k = 0; k < g.bands(); ++k) a += g.band_flux()[k] * g.band_transit()[k] * g.section().L;
+  return a + M_PI * g.core_radius() * g.core_radius();  // the never-visited core (fill > 1/2)
+}
+
+}  // namespace
+
+TEST(LayerExchange, ThinLayerIsTheDefaultGridBitForBit) {
+  const StreamtubeGrid a(DrumSection::from_fill(0.03, 0.4), 0.007, kOmega, 56, 28);
+  const auto b = grid(0.4, LayerExchange::ThinLayer);
+  EXPECT_EQ(a.cell_measure(), b.cell_measure());
+  EXPECT_EQ(a.face_flux(), b.face_flux());
+  EXPECT_EQ(a.band_flux(), b.band_flux());
+  EXPECT_EQ(a.face_conductance(), b.face_conductance());
+  EXPECT_EQ(b.shear_factor(0.3), 1.0);
+}
+
+TEST(LayerExchange, MassConsistentLayerTilesTheHalfEllipseAndIsDivergenceFree) {
+  for (double fill : {0.35, 0.5, 0.65}) {
+    const auto g = grid(fill, LayerExchange::MassConsistent);
+    double area = 0.0;
+    for (double m : g.cell_measure()) {
+      ASSERT_GT(m, 0.0);
+      area += m * g.section().L;
+    }
+    const double exact = M_PI * g.delta0() * g.section().L / 2.0;
+    // Gauss-Legendre on the smoothed sqrt end points: 1e-9 relative measured (1e-6 asserted).
+    EXPECT_NEAR(area, exact, 1e-6 * exact) << "fill " << fill;
+    const double scale = g.omega() * g.section().L;
+    const auto& U = g.face_flux();
+    for (std::size_t i = 0; i < g.cells_along(); ++i)
+      for (std::size_t j = 0; j < g.cells_per_column()[i]; ++j) {
+        const std::size_t n = g.cell(i, j), lf = g.left_face()[n], rf = g.right_face()[n];
+        const double out = (rf == StreamtubeGrid::kNone ? 0.0 : U[rf]) - (lf == StreamtubeGrid::kNone ? 0.0 : U[lf]) -
+                           (j == 0 ? g.bottom_flux()[i] : 0.0);
+        ASSERT_NEAR(out, 0.0, 1e-15 * scale) << "fill " << fill << " cell (" << i << ", " << j << ")";
+      }
+  }
+}
+
+TEST(LayerExchange, BandsCarryTheBedsSolidBodyFluxAndItsGeometricVolume) {
+  for (double fill : {0.35, 0.5, 0.65}) {
+    const auto thin = grid(fill, LayerExchange::ThinLayer), mc = grid(fill, LayerExchange::MassConsistent);
+    const DrumSection& sec = mc.section();
+    // psi_b = (omega/2)(r^2 - R^2) on the bottom: band k carries (omega/2)(r_{k+1}^2 - r_k^2) per length.
+    for (std::size_t k = 0; k < mc.bands(); ++k) {
+      const double r0 = mc.band_edge_radius()[k], r1 = mc.band_edge_radius()[k + 1];
+      const double q = 0.5 * kOmega * std::abs(r1 * r1 - r0 * r0) / sec.L;
+      EXPECT_NEAR(mc.band_flux()[k], q, 1e-12 * kOmega * sec.L) << "fill " << fill << " band " << k;
+    }
+    // Volume: the thin layer's misses the geometric area by O(delta0/L) (measured +15.8 %, +4.4 %,
+    // -4.8 % at fill 0.35 / 0.5 / 0.65); the mass-consistent one matches it up to the band
+    // quadrature (Q tau with tau at the face centre) and, at low fill, the sliver of layer outside
+    // the wall: measured 0.7e-4, -2.6e-4, -2.8e-4 at 28 bands and 0.9e-4, -0.8e-4, -1.2e-4 at 56.
+    const double geo = sec.area(), gdot = kOmega * sec.L * sec.L / (mc.delta0() * mc.delta0());
+    const double e28 = model_area(mc) / geo - 1.0, e56 = model_area(grid(fill, LayerExchange::MassConsistent, 56)) / geo - 1.0;
+    const double e_thin = model_area(thin) / geo - 1.0;
+    std::printf("fill %.2f: model/geometric - 1: mass-consistent %.3e (28 bands), %.3e (56); thin-layer %.3e; omega/gamma_dot %.3e\n",
+                fill, e28, e56, e_thin, kOmega / gdot);
+    EXPECT_LT(std::abs(e28), 5e-4) << "fill " << fill;
+    EXPECT_LT(std::abs(e56), 5e-4) << "fill " << fill;
+    EXPECT_GT(std::abs(e_thin), 100.0 * std::max(std::abs(e28), std::abs(e56))) << "fill " << fill;
+  }
+}
+
+TEST(LayerExchange, ShearRateFollowsTheBottomStreamFunction) {
+  // gamma_dot_eff / gamma_dot = s_b / (1 - xi^2) = 1 - a^2 - 2 a eta / sqrt(1 - xi^2).
+  for (double fill : {0.35, 0.65}) {
+    const auto g = grid(fill, LayerExchange::MassConsistent);
+    const double a = g.delta0() / g.section().L, eta = g.section().h / g.section().L;
+    for (double xi : {0.0, 0.5, 0.9})
+      EXPECT_NEAR(g.shear_factor(xi), 1.0 - a * a - 2.0 * a * eta / std::sqrt(1.0 - xi * xi), 1e-14) << fill << " " << xi;
+    EXPECT_NEAR(g.exchange().xi_of(g.exchange().s_bottom(0.7)), 0.7, 1e-14);
+  }
+}
+
+TEST(LayerExchange, ALayerLeavingTheDrumInsideTheLastTubeIsRefused) {
+  // Low fill and a thick layer: s_b turns negative at |xi| < 1 - 1/M.
+  EXPECT_THROW(grid(0.15, LayerExchange::MassConsistent, 28, 0.012), std::invalid_argument);
+}

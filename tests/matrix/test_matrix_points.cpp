@@ -1,0 +1,102 @@
+// The regression matrix (issue 12 §2-3, validation/matrix): the continuum side of every matrix
+// point against its stored DEM reference, with the drift guard of the tumbler regression test
+// (tests/regression/test_tumbler_dem_is.cpp).
+//
+// Each point's continuum case is cases/matrix_<id>.toml (validation/matrix/make_cases.py: geometry
+// from the point, theta and theta_s calibrated once from the DEM run gs_r10_f50, default closure
+// set); its DEM reference is validation/matrix/dem/<id>.json (validation/matrix/run_dem.sh). To stay
+// inside the CI budget the test solves each case on a coarser grid (cells_across below), chosen
+// so that its steady IS is within 0.005 of the case's own 28-streamtube grid (both recorded here,
+// measured by validation/matrix/coarse_grids.py).
+//
+// Per point, with SE the DEM's standard error read from the reference and Delta_0 = the recorded
+// IS_continuum(coarse) - IS_DEM:
+//  - the case is still the DEM drum of its reference (diameter, RPM, boxes, densities, sizes, c0,
+//    fill) and the reference is the recorded one (IS within 1e-6);
+//  - comparison: |IS_c - IS_DEM| <= |Delta_0| + 3 SE;
+//  - drift guard: |(IS_c - IS_DEM) - Delta_0| <= 3 SE, so either side moving in either direction by
+//    more than the DEM's resolution fails, also towards the other. A deliberate change re-records the
+//    table (make_table.py prints it) and says so in validation/matrix/NOTES.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "continuum/continuum_case.hpp"
+#include "continuum/runner.hpp"
+
+using namespace segflow;
+
+namespace {
+
+struct Recorded {
+  const char* id;
+  long cells_across;       // the coarse grid the test solves
+  double IS_coarse;        // continuum steady IS there, recorded
+  double IS_default;       // ... and on the case's own grid (28), recorded
+  double IS_dem;           // the reference's steady IS, recorded
+};
+
+// Recorded by validation/matrix/coarse_grids.py (see NOTES.md), layer exchange of the cases.
+#include "recorded_points.inc"
+
+std::string source(const std::string& rel) { return std::string(SEGFLOW_SOURCE_DIR) + "/" + rel; }
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot open " + path);
+  return nlohmann::json::parse(f);
+}
+
+class MatrixPoint : public ::testing::TestWithParam<Recorded> {};
+
+}  // namespace
+
+TEST_P(MatrixPoint, ContinuumAgainstStoredDemReference) {
+  const Recorded& p = GetParam();
+  const auto ref = read_json(source("validation/matrix/dem/" + std::string(p.id) + ".json"));
+  const auto& st = ref.at("steady");
+  const auto& dc = ref.at("dem_case");
+  const auto& ds = ref.at("dem_summary");
+  const double IS_dem = st.at("IS"), se = st.at("IS_se");
+  EXPECT_NEAR(IS_dem, p.IS_dem, 1e-6) << "the DEM reference changed";
+  ASSERT_GT(se, 0.0);
+  ASSERT_LT(se, 0.02);
+  EXPECT_GT(IS_dem, ds.at("IS_random_mixing").get<double>() + 3.0 * ds.at("IS_random_mixing_sd").get<double>());
+  EXPECT_NEAR(std::abs(p.IS_coarse - p.IS_default), 0.0, 0.005) << "recorded coarse grid is not within 0.005";
+
+  auto L = load_continuum_case(RawCase::from_file(source("cases/matrix_" + std::string(p.id) + ".toml")),
+                               {parse_override("numerics.cells_across=" + std::to_string(p.cells_across))});
+  const Case& c = L->resolved;
+  const double d = dc.at("particle").at("d");
+  EXPECT_NEAR(c.real("geometry.diameter"), 2.0 * dc.at("tumbler").at("radius").get<double>() * d, 1e-12);
+  EXPECT_NEAR(c.real("output.box_size"), dc.at("tumbler").at("box_size").get<double>() * d, 1e-12);
+  EXPECT_EQ(c.real("flow.rpm"), dc.at("tumbler").at("rpm").get<double>());
+  EXPECT_NEAR(c.real("geometry.fill"), ds.at("fill").get<double>(), 5e-4);
+  EXPECT_EQ(c.real("species1.rho"), dc.at("material").at("rho").get<double>());
+  EXPECT_EQ(c.real("species2.rho"), dc.at("species2").at("rho").get<double>());
+  EXPECT_EQ(c.real("species1.d"), d);
+  EXPECT_NEAR(c.real("species2.d"), d * dc.at("species2").at("d_ratio").get<double>(), 1e-9);
+  EXPECT_NEAR(c.real("mixture.c0"), 1.0 - dc.at("tumbler").at("species2_fraction").get<double>(), 1e-12);
+
+  const auto r = run_continuum(*L->problem, L->numerics);
+  ASSERT_TRUE(r.newton.converged) << r.newton.message << "; path: " << r.path;
+  EXPECT_LT(r.mass_error, 1e-12);
+  EXPECT_EQ(L->problem->regime().at("boxes").get<long>(), ds.at("boxes").get<long>());
+
+  const double IS_c = r.IS_steady, delta0 = p.IS_coarse - p.IS_dem;
+  std::printf("%s: continuum %.5f (recorded %.5f at %ld tubes, %.5f at 28), DEM %.5f +- %.5f; difference %+.5f "
+              "(recorded %+.5f)\n",
+              p.id, IS_c, p.IS_coarse, p.cells_across, p.IS_default, IS_dem, se, IS_c - IS_dem, delta0);
+  EXPECT_LE(std::abs(IS_c - IS_dem), std::abs(delta0) + 3.0 * se)
+      << "continuum moved by " << IS_c - p.IS_coarse << ", DEM by " << IS_dem - p.IS_dem;
+  EXPECT_LE(std::abs((IS_c - IS_dem) - delta0), 3.0 * se)
+      << "discrepancy " << IS_c - IS_dem << " instead of the recorded " << delta0 << ": continuum moved by "
+      << IS_c - p.IS_coarse << ", DEM by " << IS_dem - p.IS_dem;
+}
+
+INSTANTIATE_TEST_SUITE_P(Matrix, MatrixPoint, ::testing::ValuesIn(kRecordedPoints),
+                         [](const ::testing::TestParamInfo<Recorded>& i) { return std::string(i.param.id); });
