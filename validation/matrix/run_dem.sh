@@ -34,9 +34,12 @@ for id in $ids; do
   cmd="OMP_NUM_THREADS=1 segflow dem --case cases/matrix_dem.toml --json --threads 1 --quiet ${sets[*]} --out $id.h5"
   echo "$(date -u +%FT%TZ) start $id: $cmd"
   start=$(date -u +%FT%TZ)
-  ( cd "$root" && OMP_NUM_THREADS=1 /usr/bin/time -f "%U %S" -o "$work/$id.time" \
+  if ! ( cd "$root" && OMP_NUM_THREADS=1 /usr/bin/time -f "%U %S" -o "$work/$id.time" \
       "$exe" dem --case cases/matrix_dem.toml --json --threads 1 --quiet "${sets[@]}" \
-      --out "$work/$id.h5" --checkpoint "$work/$id.ckpt.h5" > "$work/$id.json" 2> "$work/$id.err" )
+      --out "$work/$id.h5" --checkpoint "$work/$id.ckpt.h5" > "$work/$id.json" 2> "$work/$id.err" ); then
+    echo "$(date -u +%FT%TZ) FAILED $id: $(tail -1 "$work/$id.err")"
+    continue
+  fi
   end=$(date -u +%FT%TZ)
   cpu=$(awk '{print $1 + $2}' "$work/$id.time")
   python3 "$root/validation/tumbler_dem/make_reference.py" --json "$work/$id.json" --h5 "$work/$id.h5" \
