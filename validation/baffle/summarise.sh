@@ -12,7 +12,7 @@ runs=("$here"/*_rpm[0-9]*.json)
   for j in "${runs[@]}"; do
     b=$(basename "$j" .json)
     jq -r --arg mix "${b%_rpm*}" --arg rpm "${b##*_rpm}" '
-      [$mix, $rpm, .froude, .fill, .phase.IS_period_mean, .phase.IS_period_min, .phase.IS_period_max,
+      [$mix, ($rpm|tonumber), .froude, .fill, .phase.IS_period_mean, .phase.IS_period_min, .phase.IS_period_max,
        .IS_steady, .IS_steady_se, .IS_random_mixing, .dynamic_angle, .layer_thickness, .layer_shear_rate,
        (if .layer_shear_rate == null then null else ((($rpm|tonumber) * 2 * 3.141592653589793 / 60 * .layer_shear_rate) | sqrt) / (2 * 3.141592653589793) end),
        ([.phase.cut[] | select(.depth_fraction > 0)] | length), .revolutions, .wall_time] | @csv' "$j"
