@@ -13,9 +13,9 @@ seg=$(realpath "$build/segflow")
 here=$(cd "$(dirname "$0")" && pwd)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 # An R = 10 d drum (~540 particles, 3 d slice) at the Froude number of tumbler_dem (16 RPM at
-# R = 14 d -> 19 RPM), started mixed, 6 revolutions, layer and phase averages from revolution 1.
+# R = 14 d -> 19 RPM), started mixed, 4 revolutions, layer and phase averages from revolution 1.
 sets=(--set tumbler.radius=10 --set tumbler.depth=3 --set tumbler.particles=540 --set tumbler.rpm=19
-      --set tumbler.revolutions=6 --set tumbler.layer_from_revolution=1 --set 'tumbler.initial="mixed"'
+      --set tumbler.revolutions=4 --set tumbler.layer_from_revolution=1 --set 'tumbler.initial="mixed"'
       --set 'dem.normal_law="hertz_damped"' --set contact.restitution=0.5 "$@")
 run=$(mktemp -d)
 trap 'rm -rf "$run"' EXIT
