@@ -78,6 +78,7 @@ TumblerProblem::TumblerProblem(const ProblemInputs& in, TumblerSettings settings
   TumblerRegime reg = check_tumbler_regime(grid_, mix_.g);
   Fr_ = reg.froude;
   warnings_.insert(warnings_.end(), reg.warnings.begin(), reg.warnings.end());
+  if (!set_.exchange_note.empty()) warnings_.push_back(set_.exchange_note);
   for (std::size_t i = 0; i < size(); ++i) initial_mass_ += static_cast<long double>(weights_[i]) * c_init_[i];
   bed_.rewind(outflows(c_init_.data()));
   in_.c = nullptr;
@@ -309,7 +310,8 @@ nlohmann::json TumblerProblem::regime() const {
                       {"cell_Peclet", Pe_ / static_cast<double>(grid_.cells_across())},
                       {"w_s_mid_m_per_s", w},
                       {"D_mid_m2_per_s", D},
-                      {"shear_rate_mid_1_per_s", face_state_[mid].shear_rate},
+                      {"shear_rate_mid_1_per_s", gdot},
+                      {"shear_rate_effective_mid_1_per_s", face_state_[mid].shear_rate},
                       {"layer_exchange", LayerExchange::name(set_.exchange)},
                       {"shear_rate_source", set_.shear_rate_given ? "given (flow.shear_rate)" : "Eq. 3-3, M = 1.36 unless set"},
                       {"pressure_mid_Pa", face_state_[mid].pressure},
@@ -330,7 +332,14 @@ nlohmann::json TumblerProblem::regime() const {
                       {"grid", "streamtubes: column faces at xi = const, cell boundaries on streamlines"},
                       {"bed_bands", nb},
                       {"max_step_s", set_.max_step}};
-  if (w > 0.0) j["f_over_f_crit"] = d_ * std::sqrt(omega * gdot) / (2.0 * M_PI * w);  // Eq. 3-4 with w_s at mid-layer
+  // Eq. 3-4 with w_s at mid-layer, in the thesis' thin-layer framework (physics.md D3): w_s at the
+  // layer shear rate gamma_dot, also under the mass-consistent exchange (whose mid-layer w_s,
+  // at gamma_dot_eff, is w_s_mid_m_per_s).
+  FlowState nominal = face_state_[mid];
+  nominal.shear_rate = gdot;
+  nominal.inertia = gdot * d_ * std::sqrt(rho_ / nominal.pressure);
+  const double w_nom = grid_.exchange().thin() ? w : closure_->w_s(nominal);
+  if (w_nom > 0.0) j["f_over_f_crit"] = d_ * std::sqrt(omega * gdot) / (2.0 * M_PI * w_nom);
   return j;
 }
 

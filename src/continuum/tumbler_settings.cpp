@@ -23,8 +23,9 @@ void declare_tumbler_keys(Schema& s) {
   s.add(real_key("flow.static_angle", "deg", 24.0, 0.0, 89.0, "static angle of repose theta_s (Eq. 3-3)"));
   s.add(real_key("flow.shear_rate", "1/s", std::nullopt, 0.0, 1e5, "layer shear rate; unset: Eq. 3-3 from the angles", true));
   s.add(real_key("flow.M", "-", 1.36, 0.0, 100.0, "constant M of Eq. 3-3 (Chou & Lee)", true));
-  s.add(string_key("flow.layer_exchange", std::string("thin-layer"), {"thin-layer", "mass-consistent"},
-                   "layer-bed exchange (physics.md §8 D2, continuum/layer_exchange.hpp): thin-layer = KMO omega x through "
+  s.add(string_key("flow.layer_exchange", std::string("mass-consistent"), {"thin-layer", "mass-consistent"},
+                   "layer-bed exchange (physics.md §8 D2, continuum/layer_exchange.hpp; default: the one the DEM regression matrix "
+                   "favours, validation/matrix/NOTES.md): thin-layer = KMO omega x through "
                    "y = -delta, one shear rate; mass-consistent = the layer's bottom stream function equals the bed's "
                    "solid-body one, shear rate gamma_dot s_b/(1 - xi^2) along the layer, bed bands of geometric area"));
   s.add(real_key("flow.packing_fraction", "-", 0.55, 0.3, 0.74, "solid fraction for the lithostatic layer pressure"));
@@ -83,12 +84,17 @@ TumblerSettings read_tumbler_settings(const Case& c, const Mixture& mix) {
   s.cells_across = static_cast<std::size_t>(ny);
   if (s.exchange == LayerExchange::MassConsistent) {
     const double a0 = s.delta0 / s.sec.L;
-    if (!(a0 < 1.0))
-      c.fail("flow.layer_exchange", "mass-consistent needs delta0/L < 1 (it is " + fmt_sig(a0) + "); use thin-layer");
-    const double xc = LayerExchange(s.exchange, a0, s.sec.h / s.sec.L).xi_clipped();
-    if (!(xc > 1.0 - 1.0 / static_cast<double>(ny)))
-      c.fail("flow.layer_exchange", "mass-consistent: the layer ellipse leaves the drum at |xi| = " + fmt_sig(xc) +
-                                        ", inside the outermost streamtube; lower numerics.cells_across or use thin-layer");
+    const double xc = a0 < 1.0 ? LayerExchange(s.exchange, a0, s.sec.h / s.sec.L).xi_clipped() : 0.0;
+    const std::string why = a0 < 1.0 ? "the layer ellipse leaves the drum at |xi| = " + fmt_sig(xc) + ", inside the outermost streamtube"
+                                     : "delta0/L = " + fmt_sig(a0) + " is not below 1";
+    if (!(xc > 1.0 - 1.0 / static_cast<double>(ny))) {
+      // Asked for: refuse. The default: fall back to the thin layer, and say so in the run's warnings.
+      if (c.given("flow.layer_exchange"))
+        c.fail("flow.layer_exchange", "mass-consistent: " + why + "; lower numerics.cells_across or use thin-layer");
+      s.exchange = LayerExchange::ThinLayer;
+      s.exchange_note = "flow.layer_exchange: the default mass-consistent exchange is not possible here (" + why +
+                        "): the thin-layer exchange is used";
+    }
   }
   s.max_step = (2.0 * M_PI / s.omega) / static_cast<double>(c.integer("numerics.history_per_revolution"));
   s.initial_state = c.str("initial.state");

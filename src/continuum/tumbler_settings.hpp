@@ -25,6 +25,7 @@ struct TumblerSettings {
   bool shear_rate_given = false;              // false: Eq. 3-3
   double delta0 = 0.0;                        // m, L sqrt(omega / gamma_dot)
   LayerExchange::Kind exchange = LayerExchange::ThinLayer;  // flow.layer_exchange (physics.md §8 D2)
+  std::string exchange_note;                  // non-empty: why the default exchange fell back to thin-layer
   std::size_t cells_along = 0, cells_across = 0;
   double max_step = 0.0;                      // s, one revolution / numerics.history_per_revolution
   std::string initial_state, layout;

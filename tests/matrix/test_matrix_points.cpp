@@ -58,7 +58,9 @@ class MatrixPoint : public ::testing::TestWithParam<Recorded> {};
 TEST_P(MatrixPoint, ContinuumAgainstStoredDemReference) {
   const Recorded& p = GetParam();
   const auto ref = read_json(source("validation/matrix/dem/" + std::string(p.id) + ".json"));
-  const auto& st = ref.at("steady");
+  // The matrix's DEM steady IS: the last two revolutions (validation/matrix/late_window.py says why
+  // not the scene's MSER window).
+  const auto st = read_json(source("validation/matrix/dem/" + std::string(p.id) + ".steady.json"));
   const auto& dc = ref.at("dem_case");
   const auto& ds = ref.at("dem_summary");
   const double IS_dem = st.at("IS"), se = st.at("IS_se");

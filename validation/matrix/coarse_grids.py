@@ -31,7 +31,7 @@ def main():
         rp = os.path.join(HERE, "dem", pid + ".json")
         if not os.path.exists(rp) or not os.path.exists(os.path.join(ROOT, "cases", f"matrix_{pid}.toml")):
             continue
-        dem = json.load(open(rp))["steady"]["IS"]
+        dem = json.load(open(os.path.join(HERE, "dem", pid + ".steady.json")))["IS"]
         full = steady_is(exe, pid, 28)
         for m in CANDIDATES + [28]:
             v = full if m == 28 else steady_is(exe, pid, m)

@@ -14,7 +14,7 @@ reproduce that run's measured layer shear rate with its d = 3 mm. Each point's o
 follows from Eq. 3-3 with its own mean diameter.
 Everything else is the default closure set (closure.model = rheology, parameter set dem-fit,
 Savage diffusion k_D = 0.042).
-Usage: make_cases.py [--exchange thin-layer|mass-consistent] [--out-dir cases]
+Usage: make_cases.py [--exchange thin-layer|mass-consistent] [--out-dir cases]   (unset: the default exchange)
 """
 import argparse
 import csv
@@ -60,6 +60,7 @@ def calibrate():
 def case_text(p, fill, cal, exchange):
     x, r = float(p["species2_fraction"]), float(p["d_ratio"])
     d2 = r * D1
+    exchange_line = "" if exchange is None else f'\nlayer_exchange = "{exchange}"'
     return f"""# Regression-matrix point {p['id']} ({p['mixture']}, {p['rpm']} RPM, fill {p['fill_target']}): the continuum
 # side of validation/matrix (issue 12 §2), written by validation/matrix/make_cases.py; do not edit.
 # DEM: cases/matrix_dem.toml with the overrides of points.csv row {p['id']}, reference
@@ -79,8 +80,7 @@ fill = {fill:.4f}
 [flow]
 rpm = {float(p['rpm']):g}
 dynamic_angle = {cal['dynamic_angle_deg']:.3f}
-static_angle = {cal['static_angle_deg']:.3f}
-layer_exchange = "{exchange}"
+static_angle = {cal['static_angle_deg']:.3f}{exchange_line}
 
 [mixture]
 c0 = {1.0 - x:g}
@@ -115,7 +115,8 @@ box_size = {3 * D1:g}
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--exchange", default="thin-layer", choices=["thin-layer", "mass-consistent"])
+    ap.add_argument("--exchange", default=None, choices=["thin-layer", "mass-consistent"],
+                    help="unset: the cases take the default flow.layer_exchange")
     ap.add_argument("--out-dir", default=os.path.join(ROOT, "cases"))
     a = ap.parse_args()
     cal = calibrate()

@@ -23,6 +23,8 @@ import subprocess
 import sys
 import tempfile
 
+import late_window
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 WORK = os.environ.get("MATRIX_WORK", "/tmp/segflow_matrix_dem")
@@ -68,9 +70,15 @@ def noise(pid, ref, p):
 
 
 def run_continuum(exe, pid, exchange):
+    """exchange None: the case as it is (the default exchange). A refused exchange gives None."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    out = subprocess.run([exe, "--case", os.path.join(ROOT, "cases", f"matrix_{pid}.toml"), "--json", "--quiet", "--no-plots",
-                          "--set", f"flow.layer_exchange={exchange}"], check=True, capture_output=True, text=True, cwd=tempfile.gettempdir())
+    cmd = [exe, "--case", os.path.join(ROOT, "cases", f"matrix_{pid}.toml"), "--json", "--quiet", "--no-plots"]
+    out = subprocess.run(cmd + ([] if exchange is None else ["--set", f"flow.layer_exchange={exchange}"]),
+                         capture_output=True, text=True, cwd=tempfile.gettempdir())
+    if out.returncode == 2 and exchange is not None:
+        print(f"  {pid} {exchange}: refused: {out.stderr.strip().splitlines()[-1]}")
+        return None
+    out.check_returncode()
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     j = json.loads(out.stdout)
     j["cpu_s"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -86,30 +94,40 @@ def main():
         if not os.path.exists(rp):
             continue
         ref = json.load(open(rp))
-        st, s = ref["steady"], ref["dem_summary"]
+        sp = os.path.join(HERE, "dem", pid + ".steady.json")
+        st, s = (json.load(open(sp)) if os.path.exists(sp) else late_window.steady(ref)), ref["dem_summary"]
         nz = noise(pid, ref, p)
         IS, se = st["IS"], st["IS_se"]
         row = {"id": pid, "mixture": p["mixture"], "role": p["role"], "rpm": float(p["rpm"]), "Fr": s["froude"],
                "fill": s["fill"], "boxes": s["boxes"], "IS_dem": IS, "IS_dem_se": se,
                "IS_dem_drift_per_rev": st["IS_drift_per_revolution"], "IS_dem_drift_se": st["IS_drift_se_per_revolution"],
                "window_rev": "%.1f-%.1f" % tuple(st["window_revolutions"]),
+               "IS_dem_mser": ref["steady"]["IS"], "IS_dem_mser_se": ref["steady"]["IS_se"],
+               "mser_window_rev": "%.1f-%.1f" % tuple(ref["steady"]["window_revolutions"]),
                "IS_dem_noise_free": math.sqrt(max(0.0, IS ** 2 - nz["binomial_variance"])) if nz else float("nan"),
                "IS_random_mixing": s["IS_random_mixing"], "ISn_dem": st["IS_normalized"],
                "theta_dem_deg": s["dynamic_angle"], "gdot_dem": s["layer_shear_rate"], "gdot_dem_se": s["layer_shear_rate_se"],
                "delta_dem_m": s["layer_thickness"], "dem_cpu_s": ref["provenance"]["cpu_time_s"]}
-        for ex in EXCHANGES:
+        for ex in EXCHANGES + [None]:
             j = run_continuum(exe, pid, ex)
-            k = "thin" if ex == "thin-layer" else "mc"
+            k = {"thin-layer": "thin", "mass-consistent": "mc", None: "def"}[ex]
+            if j is None:
+                for f in ("IS", "d", "z", "dn", "cpu", "Pe"):
+                    row[f"{f}_{k}" + ("_s" if f == "cpu" else "")] = float("nan")
+                continue
+            if ex is None:
+                row["exchange_def"] = j["regime"]["layer_exchange"]
             row[f"IS_{k}"] = j["IS_steady"]
             row[f"d_{k}"] = j["IS_steady"] - IS
             row[f"z_{k}"] = (j["IS_steady"] - IS) / se
             row[f"dn_{k}"] = j["IS_steady_normalized"] - st["IS_normalized"]
             row[f"cpu_{k}_s"] = j["cpu_s"]
             row[f"Pe_{k}"] = j["regime"]["Peclet"]
-            row["gdot_model"] = j["regime"]["shear_rate_mid_1_per_s"] if ex == "thin-layer" else row["gdot_model"]
+            row["gdot_model"] = j["regime"]["shear_rate_mid_1_per_s"]
             row["delta0_model_m"] = j["regime"]["delta0_m"]
         rows.append(row)
-        print(pid, "DEM %.4f +- %.4f  thin %.4f (%+.4f)  mc %.4f (%+.4f)" % (IS, se, row["IS_thin"], row["d_thin"], row["IS_mc"], row["d_mc"]),
+        print(pid, "DEM %.4f +- %.4f  thin %.4f (%+.4f)  mc %.4f (%+.4f)  default (%s) %.4f" % (
+            IS, se, row["IS_thin"], row["d_thin"], row["IS_mc"], row["d_mc"], row["exchange_def"], row["IS_def"]),
               flush=True)
     if not rows:
         raise SystemExit("no DEM references yet")
@@ -123,18 +141,20 @@ def main():
 
 
 def write_md(rows):
-    lines = ["| point | mixture | RPM | Fr | fill | DEM IS ± SE (window, rev) | DEM drift /rev | DEM IS noise-free | continuum thin-layer | Δ | Δ/SE | ΔISn | continuum mass-consistent | Δ | Δ/SE | DEM CPU s | continuum CPU s (thin, mc) | θ DEM | γ̇ DEM / model (1/s) | δ DEM / δ0 model (mm) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| point | mixture | RPM | Fr | fill | DEM IS ± SE (last 2 rev) | DEM drift /rev | DEM MSER plateau (window, rev) | DEM IS noise-free | continuum thin-layer | Δ | Δ/SE | ΔISn | continuum mass-consistent | Δ | Δ/SE | default exchange: IS, Δ | DEM CPU s | continuum CPU s (thin, mc) | θ DEM | γ̇ DEM / model (1/s) | δ DEM / δ0 model (mm) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
             f"| {r['id']}{' (cal.)' if r['role'] == 'calibration' else ''} | {r['mixture']} | {r['rpm']:g} | {r['Fr']:.1e} | {r['fill']:.3f} | "
-            f"{r['IS_dem']:.4f} ± {r['IS_dem_se']:.4f} ({r['window_rev']}) | {r['IS_dem_drift_per_rev']:+.4f} ± {r['IS_dem_drift_se']:.4f} | "
+            f"{r['IS_dem']:.4f} ± {r['IS_dem_se']:.4f} | {r['IS_dem_drift_per_rev']:+.4f} ± {r['IS_dem_drift_se']:.4f} | "
+            f"{r['IS_dem_mser']:.4f} ± {r['IS_dem_mser_se']:.4f} ({r['mser_window_rev']}) | "
             f"{r['IS_dem_noise_free']:.4f} | {r['IS_thin']:.4f} | {r['d_thin']:+.4f} | {r['z_thin']:+.1f} | {r['dn_thin']:+.4f} | "
-            f"{r['IS_mc']:.4f} | {r['d_mc']:+.4f} | {r['z_mc']:+.1f} | {r['dem_cpu_s']:.0f} | {r['cpu_thin_s']:.2f}, {r['cpu_mc_s']:.2f} | "
+            f"{r['IS_mc']:.4f} | {r['d_mc']:+.4f} | {r['z_mc']:+.1f} | {r['exchange_def']}: {r['IS_def']:.4f}, {r['d_def']:+.4f} | "
+            f"{r['dem_cpu_s']:.0f} | {r['cpu_thin_s']:.2f}, {r['cpu_mc_s']:.2f} | "
             f"{r['theta_dem_deg']:.1f} | {r['gdot_dem']:.1f} ± {r['gdot_dem_se']:.1f} / {r['gdot_model']:.1f} | "
             f"{1e3 * r['delta_dem_m']:.1f} / {1e3 * r['delta0_model_m']:.1f} |")
-    for k, name in (("thin", "thin-layer"), ("mc", "mass-consistent")):
-        d = [abs(r[f"d_{k}"]) for r in rows]
+    for k, name in (("thin", "thin-layer"), ("mc", "mass-consistent (where possible)"), ("def", "default exchange")):
+        d = [abs(r[f"d_{k}"]) for r in rows if math.isfinite(r[f"d_{k}"])]
         lines.append("")
         lines.append(f"{name}: mean |Δ| = {sum(d) / len(d):.4f}, max |Δ| = {max(d):.4f}, "
                      f"{sum(1 for v in d if v <= 0.02)}/{len(d)} points within 0.02")
@@ -150,7 +170,7 @@ def plot(rows):
     x = [r["IS_dem"] for r in rows]
     e = [2 * r["IS_dem_se"] for r in rows]
     ax.errorbar(x, [r["IS_thin"] for r in rows], xerr=e, fmt="o", label="thin-layer exchange", capsize=3)
-    ax.errorbar(x, [r["IS_mc"] for r in rows], xerr=e, fmt="s", mfc="none", label="mass-consistent exchange", capsize=3)
+    ax.errorbar(x, [r["IS_mc"] for r in rows], xerr=e, fmt="s", mfc="none", label="mass-consistent exchange (where possible)", capsize=3)
     for r in rows:
         ax.annotate(r["id"], (r["IS_dem"], r["IS_thin"]), fontsize=6, xytext=(3, 3), textcoords="offset points")
     lo, hi = 0.0, 0.5

@@ -46,10 +46,12 @@ for id in $ids; do
       --command "$cmd" --commit "$(git -C "$root" rev-parse HEAD)" --start "$start" --end "$end" \
       --cpu-seconds "$cpu" --case-file cases/matrix_dem.toml --out "$out.tmp"
   mv "$out.tmp" "$out"
+  python3 "$here/late_window.py" "$id"   # dem/ID.steady.json: the last two revolutions (the matrix's DEM IS)
   echo "$(date -u +%FT%TZ) done $id: cpu $cpu s"
   if [ $commit = 1 ]; then
     for try in 1 2 3 4 5 6; do
-      if git -C "$root" add "$out" && git -C "$root" commit -q -m "matrix DEM reference $id (cpu $cpu s)" -- "$out"; then break; fi
+      if git -C "$root" add "$out" "${out%.json}.steady.json" &&
+         git -C "$root" commit -q -m "matrix DEM reference $id (cpu $cpu s)" -- "$out" "${out%.json}.steady.json"; then break; fi
       sleep 10
     done
   fi
