@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The DEM baffled drum's RPM series (issue 13 §1): cases/tumbler_baffle_dem.toml at 4, 8, 16 and
 # 32 RPM for one density mixture (3 mm glass / 3 mm steel) and one size mixture (3 mm glass over
-# 2.25 mm glass, 900 particles for the same fill), each run alone on one thread, nice 10.
+# 2.25 mm glass; 580 particles, as many as the scene's loose filling lattice holds in this drum, so
+# the fill is ~1/3, not 1/2), each run alone on one thread, nice 10.
 # Usage (from the repository root):  [RPMS="8 16 32"] [REVS=4] validation/baffle/run_baffle.sh [BUILD_DIR] [MIXTURE...]
 # Writes validation/baffle/<mixture>_rpm<N>.json (the scene's JSON summary: phase averages under
 # "phase", with the per-phase surface, layer thickness and flux profiles), <mixture>_rpm<N>_fields.csv
@@ -18,7 +19,7 @@ read -r -a rpms <<< "${RPMS:-4 8 16 32}"  # RPMS="8 16" runs a subset
 revs=${REVS:-}                             # REVS=4 overrides tumbler.revolutions
 declare -A mix_sets=(
   [density]=""
-  [size]="--set species2.rho=2500 --set species2.d_ratio=0.75 --set tumbler.particles=900"
+  [size]="--set species2.rho=2500 --set species2.d_ratio=0.75 --set tumbler.particles=580"
 )
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
