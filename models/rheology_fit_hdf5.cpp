@@ -119,100 +119,114 @@ void read_size_velocity(const Hdf5Reader& h, const RawCase& raw, const std::stri
   warnings.push_back(path + ": no size-intruder velocity with an error: the point stays out of the size fit");
 }
 
+struct Stat {
+  double mean, se;
+};
+
+// The steady-window mean and standard error of one series, both required to be usable.
+Stat steady_stat(const Hdf5Reader& h, const std::string& path, const std::string& name) {
+  const std::string obj = "/shear_cell/series/" + name;
+  h.require(obj, "the time series '" + name + "' of the shear-cell scene");
+  Stat s{h.attr(obj, "steady_mean"), h.attr(obj, "steady_se")};
+  if (!std::isfinite(s.mean))
+    throw InputError(path + ": " + obj + " steady_mean is not finite (no steady window: run longer)");
+  if (!std::isfinite(s.se) || !(s.se > 0))
+    throw InputError(path + ": " + obj + " steady_se = " + num(s.se) +
+                     " (expected > 0; too few samples in the steady window for batch means: run longer)");
+  return s;
+}
+
+bool string_key_is(const RawCase& raw, const std::string& key, const std::string& value) {
+  auto it = raw.entries().find(key);
+  return it != raw.entries().end() && std::holds_alternative<std::string>(it->second.value) &&
+         std::get<std::string>(it->second.value) == value;
+}
+
+// Constant pressure: a core pressure far from the set one means the lid lost contact (the bed
+// dilated): not the steady confined flow the rheology describes.
+// (Under full gravity the core also carries the bed's weight, so there the check does not apply.)
+void check_confinement(const RawCase& raw, const std::string& path, double P_core, RheologyPoint& p,
+                       std::vector<std::string>& warnings) {
+  if (string_key_is(raw, "shear.gravity", "full") || !string_key_is(raw, "shear.boundary", "pressure")) return;
+  const double P_set = case_real(raw, "shear.pressure", path, false);
+  const bool far = std::isfinite(P_set) && std::abs(P_core - P_set) > 0.1 * P_set;
+  if (far)
+    warnings.push_back(path + ": core pressure " + num(P_core) + " Pa is more than 10 % from the set " + num(P_set) +
+                       " Pa: not a confined steady flow (consider leaving this run out)");
+  p.confined = !far;
+}
+
+// Density intruders of the bulk's size: the in-core-track slope, for the k fit.
+void read_density_velocity(const Hdf5Reader& h, const std::string& path, double rho_intr, double rho_bulk,
+                           RheologyPoint& p, std::vector<std::string>& warnings) {
+  const std::string slopes = "/shear_cell/intruders/slopes";
+  const double ws = h.attr(slopes, "mean"), se = h.attr(slopes, "se");
+  if (std::isfinite(ws) && std::isfinite(se) && se > 0) {
+    p.w_s = std::abs(ws);
+    p.w_s_err = se;
+    const bool sinks = rho_intr > rho_bulk;
+    if ((ws < 0) != sinks)
+      warnings.push_back(path + ": the intruders " + (ws < 0 ? "sank" : "rose") + " although they are " +
+                         (sinks ? "heavier" : "lighter") + " than the bulk");
+  } else {
+    warnings.push_back(path + ": no intruder velocity with an error (" + slopes +
+                       " mean/se not finite): the point stays out of the k fit");
+  }
+}
+
+// One output file: its steady-window state and, where the intruders allow, their velocity.
+RheologyPoint read_point(const std::string& path, const DemReadOptions& opt, std::vector<std::string>& warnings) {
+  const Hdf5Reader h(path);
+  const std::string scene = h.string_attr("/", "scene");
+  if (scene != "shear_cell")
+    throw InputError(path + ": attribute 'scene' of / is '" + scene + "', expected 'shear_cell' (a `segflow dem` "
+                            "shear-cell output)");
+  const RawCase raw = RawCase::from_string(h.string_attr("/", "case"), path + " (stored case)");
+  const double d = case_real(raw, "particle.d", path, true);
+  const double rho_bulk = case_real(raw, "material.rho", path, true);
+  const double rho_intr = case_real(raw, "intruder.rho", path, false, rho_bulk);
+  const double d_ratio = case_real(raw, "intruder.d_ratio", path, false, 1.0);
+  const double g = case_real(raw, "shear.g", path, false, kDefaultG);
+  const double n_intr = case_real(raw, "intruder.count", path, false, 0.0);
+  const Stat phi = steady_stat(h, path, "phi"), z = steady_stat(h, path, opt.z_series),
+             T = steady_stat(h, path, "temperature"), gd = steady_stat(h, path, "shear_rate"),
+             P = steady_stat(h, path, "pressure_core");
+  if (!(gd.mean > 0) || !(P.mean > 0))
+    throw InputError(path + ": steady shear rate " + num(gd.mean) + " 1/s and core pressure " + num(P.mean) +
+                     " Pa must both be > 0 to form I");
+  RheologyPoint p;
+  check_confinement(raw, path, P.mean, p, warnings);
+  p.source = path;
+  // As the scene's JSON: ratios of window means (less biased than means of noisy ratios).
+  p.I = gd.mean * d * std::sqrt(rho_bulk / P.mean);
+  p.I_err = p.I * std::hypot(gd.se / gd.mean, 0.5 * P.se / P.mean);
+  p.phi = phi.mean;
+  p.phi_err = phi.se;
+  p.z = z.mean;
+  p.z_err = z.se;
+  const double scale = std::pow(d * gd.mean, 2);
+  p.T_bar = T.mean / scale;
+  p.T_bar_err = p.T_bar * std::hypot(T.se / T.mean, 2.0 * gd.se / gd.mean);
+  p.d = d;
+  p.g_n = g;
+  p.rho_ratio = rho_intr / rho_bulk;
+  if (n_intr > 0 && rho_intr != rho_bulk && d_ratio == 1.0 && h.exists("/shear_cell/intruders/slopes")) {
+    read_density_velocity(h, path, rho_intr, rho_bulk, p, warnings);
+  } else if (n_intr > 0 && rho_intr == rho_bulk && d_ratio <= 1.0) {
+    read_size_velocity(h, raw, path, d_ratio, p, warnings);
+  } else if (n_intr > 0 && d_ratio != 1.0) {
+    warnings.push_back(path + ": intruders differ in size and density (d_ratio = " + num(d_ratio) +
+                       "): their velocity stays out of the k and size fits");
+  }
+  return p;
+}
+
 }  // namespace
 
 RheologyData read_shear_cell_hdf5(const std::vector<std::string>& paths, const DemReadOptions& opt) {
   const QuietHdf5 quiet;
   RheologyData data;
-  for (const auto& path : paths) {
-    const Hdf5Reader h(path);
-    const std::string scene = h.string_attr("/", "scene");
-    if (scene != "shear_cell")
-      throw InputError(path + ": attribute 'scene' of / is '" + scene + "', expected 'shear_cell' (a `segflow dem` "
-                              "shear-cell output)");
-    const RawCase raw = RawCase::from_string(h.string_attr("/", "case"), path + " (stored case)");
-    const double d = case_real(raw, "particle.d", path, true);
-    const double rho_bulk = case_real(raw, "material.rho", path, true);
-    const double rho_intr = case_real(raw, "intruder.rho", path, false, rho_bulk);
-    const double d_ratio = case_real(raw, "intruder.d_ratio", path, false, 1.0);
-    const double g = case_real(raw, "shear.g", path, false, kDefaultG);
-    const double n_intr = case_real(raw, "intruder.count", path, false, 0.0);
-
-    struct Stat {
-      double mean, se;
-    };
-    auto steady = [&](const std::string& name) {
-      const std::string obj = "/shear_cell/series/" + name;
-      h.require(obj, "the time series '" + name + "' of the shear-cell scene");
-      Stat s{h.attr(obj, "steady_mean"), h.attr(obj, "steady_se")};
-      if (!std::isfinite(s.mean))
-        throw InputError(path + ": " + obj + " steady_mean is not finite (no steady window: run longer)");
-      if (!std::isfinite(s.se) || !(s.se > 0))
-        throw InputError(path + ": " + obj + " steady_se = " + num(s.se) +
-                         " (expected > 0; too few samples in the steady window for batch means: run longer)");
-      return s;
-    };
-    const Stat phi = steady("phi"), z = steady(opt.z_series), T = steady("temperature"),
-               gd = steady("shear_rate"), P = steady("pressure_core");
-    if (!(gd.mean > 0) || !(P.mean > 0))
-      throw InputError(path + ": steady shear rate " + num(gd.mean) + " 1/s and core pressure " + num(P.mean) +
-                       " Pa must both be > 0 to form I");
-    // Constant pressure: a core pressure far from the set one means the lid lost contact (the bed
-    // dilated): not the steady confined flow the rheology describes.
-    // (Under full gravity the core also carries the bed's weight, so there the check does not apply.)
-    auto bc = raw.entries().find("shear.boundary");
-    auto gr = raw.entries().find("shear.gravity");
-    const bool full_gravity = gr != raw.entries().end() && std::holds_alternative<std::string>(gr->second.value) &&
-                              std::get<std::string>(gr->second.value) == "full";
-    if (!full_gravity && bc != raw.entries().end() && std::holds_alternative<std::string>(bc->second.value) &&
-        std::get<std::string>(bc->second.value) == "pressure") {
-      const double P_set = case_real(raw, "shear.pressure", path, false);
-      if (std::isfinite(P_set) && std::abs(P.mean - P_set) > 0.1 * P_set)
-        data.warnings.push_back(path + ": core pressure " + num(P.mean) + " Pa is more than 10 % from the set " +
-                                num(P_set) + " Pa: not a confined steady flow (consider leaving this run out)");
-    }
-    RheologyPoint p;
-    if (!full_gravity && bc != raw.entries().end() && std::holds_alternative<std::string>(bc->second.value) &&
-        std::get<std::string>(bc->second.value) == "pressure") {
-      const double P_set = case_real(raw, "shear.pressure", path, false);
-      p.confined = !(std::isfinite(P_set) && std::abs(P.mean - P_set) > 0.1 * P_set);
-    }
-    p.source = path;
-    // As the scene's JSON: ratios of window means (less biased than means of noisy ratios).
-    p.I = gd.mean * d * std::sqrt(rho_bulk / P.mean);
-    p.I_err = p.I * std::hypot(gd.se / gd.mean, 0.5 * P.se / P.mean);
-    p.phi = phi.mean;
-    p.phi_err = phi.se;
-    p.z = z.mean;
-    p.z_err = z.se;
-    const double scale = std::pow(d * gd.mean, 2);
-    p.T_bar = T.mean / scale;
-    p.T_bar_err = p.T_bar * std::hypot(T.se / T.mean, 2.0 * gd.se / gd.mean);
-    p.d = d;
-    p.g_n = g;
-    p.rho_ratio = rho_intr / rho_bulk;
-    const std::string slopes = "/shear_cell/intruders/slopes";
-    if (n_intr > 0 && rho_intr != rho_bulk && d_ratio == 1.0 && h.exists(slopes)) {
-      const double ws = h.attr(slopes, "mean"), se = h.attr(slopes, "se");
-      if (std::isfinite(ws) && std::isfinite(se) && se > 0) {
-        p.w_s = std::abs(ws);
-        p.w_s_err = se;
-        const bool sinks = rho_intr > rho_bulk;
-        if ((ws < 0) != sinks)
-          data.warnings.push_back(path + ": the intruders " + (ws < 0 ? "sank" : "rose") + " although they are " +
-                                  (sinks ? "heavier" : "lighter") + " than the bulk");
-      } else {
-        data.warnings.push_back(path + ": no intruder velocity with an error (" + slopes +
-                                " mean/se not finite): the point stays out of the k fit");
-      }
-    } else if (n_intr > 0 && rho_intr == rho_bulk && d_ratio <= 1.0) {
-      read_size_velocity(h, raw, path, d_ratio, p, data.warnings);
-    } else if (n_intr > 0 && d_ratio != 1.0) {
-      data.warnings.push_back(path + ": intruders differ in size and density (d_ratio = " + num(d_ratio) +
-                              "): their velocity stays out of the k and size fits");
-    }
-    data.points.push_back(p);
-  }
+  for (const auto& path : paths) data.points.push_back(read_point(path, opt, data.warnings));
   return data;
 }
 

@@ -11,6 +11,44 @@ namespace segflow {
 
 using namespace rheology_fit_detail;
 
+namespace {
+
+// Adds the z fit's covariance to the SE of k, by central differences of the closed-form k (the
+// model is linear in 1/k) in the fitted z parameters.
+void add_z_uncertainty(FitResult& res, const Column& c, const ParamValues& rheology, double beta,
+                       const FitResult& z_fit) {
+  auto k_for = [&](const ParamValues& rh) {
+    const RheologyFunctions f(rh);
+    double a = 0, b = 0;
+    for (std::size_t i = 0; i < c.I.size(); ++i) {
+      const double X = f.z_times_I(c.I[i]) / beta;
+      const double w = c.sigma.empty() ? 1.0 : 1.0 / (c.sigma[i] * c.sigma[i]);
+      a += w * X * c.y[i];
+      b += w * X * X;
+    }
+    return b / a;
+  };
+  std::vector<const FitParameter*> zp;
+  for (const auto& q : z_fit.params)
+    if (q.fitted) zp.push_back(&q);
+  Eigen::VectorXd grad(zp.size());
+  for (std::size_t j = 0; j < zp.size(); ++j) {
+    const double h = std::isfinite(zp[j]->se) && zp[j]->se > 0 ? 1e-3 * zp[j]->se : 1e-6 * std::abs(zp[j]->value);
+    ParamValues up = rheology, dn = rheology;
+    up.set(zp[j]->name, zp[j]->value + h);
+    dn.set(zp[j]->name, zp[j]->value - h);
+    grad[j] = (k_for(up) - k_for(dn)) / (2 * h);
+  }
+  const double var_z = grad.dot(z_fit.covariance * grad);
+  FitParameter& k = res.params[0];
+  k.se = std::sqrt(k.se * k.se + var_z);
+  if (std::isfinite(k.se_absolute)) k.se_absolute = std::sqrt(k.se_absolute * k.se_absolute + var_z);
+  res.covariance(0, 0) = k.se * k.se;
+  res.equation += "; SE includes the z fit's uncertainty";
+}
+
+}  // namespace
+
 FitResult fit_density_prefactor(const RheologyData& data, const ParamValues& rheology, const FitOptions& opt,
                                 const FitResult* z_fit) {
   const RheologyFunctions rf(rheology);
@@ -67,37 +105,7 @@ FitResult fit_density_prefactor(const RheologyData& data, const ParamValues& rhe
   if (!(sxy > 0)) throw InputError("k fit: the segregation velocities do not determine a positive k");
   pr.p0[0] = sxx / sxy;
   FitResult res = solve(pr, opt);
-  if (z_fit) {
-    // The least-squares k in closed form (the model is linear in 1/k), for perturbed z(I).
-    auto k_for = [&](const ParamValues& rh) {
-      const RheologyFunctions f(rh);
-      double a = 0, b = 0;
-      for (std::size_t i = 0; i < c.I.size(); ++i) {
-        const double X = f.z_times_I(c.I[i]) / beta;
-        const double w = c.sigma.empty() ? 1.0 : 1.0 / (c.sigma[i] * c.sigma[i]);
-        a += w * X * c.y[i];
-        b += w * X * X;
-      }
-      return b / a;
-    };
-    std::vector<const FitParameter*> zp;
-    for (const auto& q : z_fit->params)
-      if (q.fitted) zp.push_back(&q);
-    Eigen::VectorXd grad(zp.size());
-    for (std::size_t j = 0; j < zp.size(); ++j) {
-      const double h = std::isfinite(zp[j]->se) && zp[j]->se > 0 ? 1e-3 * zp[j]->se : 1e-6 * std::abs(zp[j]->value);
-      ParamValues up = rheology, dn = rheology;
-      up.set(zp[j]->name, zp[j]->value + h);
-      dn.set(zp[j]->name, zp[j]->value - h);
-      grad[j] = (k_for(up) - k_for(dn)) / (2 * h);
-    }
-    const double var_z = grad.dot(z_fit->covariance * grad);
-    FitParameter& k = res.params[0];
-    k.se = std::sqrt(k.se * k.se + var_z);
-    if (std::isfinite(k.se_absolute)) k.se_absolute = std::sqrt(k.se_absolute * k.se_absolute + var_z);
-    res.covariance(0, 0) = k.se * k.se;
-    res.equation += "; SE includes the z fit's uncertainty";
-  }
+  if (z_fit) add_z_uncertainty(res, c, rheology, beta, *z_fit);
   res.equation += " (z_c = " + num(rf.z_c()) + ", a_low = " + num(rf.a_low()) + ", a_high = " + num(rf.a_high()) +
                   ", I_c = " + num(rf.I_c()) + "; y is the rescaled velocity |w_s| beta sqrt(rho)/(sqrt(g_n d)(rho-1)))";
   return res;

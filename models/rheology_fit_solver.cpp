@@ -81,6 +81,29 @@ Eigen::VectorXd weighted_linear(const Eigen::MatrixXd& C, const Eigen::VectorXd&
   return (s.asDiagonal() * C).colPivHouseholderQr().solve(s.cwiseProduct(b));
 }
 
+// Effective variance: sigma_eff from the slope at the current estimate, refit, until p settles;
+// leaves the iterated sigma and the settled start in `pr`.
+namespace {
+void iterate_effective_variance(Problem& pr) {
+  const std::vector<double> sy = pr.sigma;
+  Eigen::VectorXd p = levenberg_marquardt(pr, pr.p0).p;
+  Eigen::VectorXd g(p.size());
+  for (int it = 0; it < 50; ++it) {
+    for (std::size_t i = 0; i < pr.x.size(); ++i) {
+      const double sx = std::isfinite(pr.x_sigma[i]) ? pr.x_sigma[i] : 0.0;
+      const double h = 1e-6 * pr.x[i];
+      const double slope = (pr.model(pr.x[i] + h, p, g) - pr.model(pr.x[i] - h, p, g)) / (2 * h);
+      pr.sigma[i] = std::hypot(sy[i], slope * sx);
+    }
+    const Eigen::VectorXd pn = levenberg_marquardt(pr, p).p;
+    const bool settled = ((pn - p).array().abs() <= 1e-12 * (p.array().abs() + 1e-12)).all();
+    p = pn;
+    if (settled) break;
+  }
+  pr.p0 = p;
+}
+}  // namespace
+
 // Runs the fit and fills the result: covariance (J^T W J)^-1, scaled by reduced chi2 unless the
 // caller asked for the given errors as absolute.
 FitResult solve(const Problem& given, const FitOptions& opt) {
@@ -90,23 +113,7 @@ FitResult solve(const Problem& given, const FitOptions& opt) {
   if (opt.use_I_errors && any_x_err) {
     if (pr.sigma.empty())
       throw InputError(pr.function + " fit: errors on I need errors on the fitted quantity too (effective variance)");
-    // Fixed point: sigma_eff from the slope at the current estimate, refit, until p settles.
-    const std::vector<double> sy = pr.sigma;
-    Eigen::VectorXd p = levenberg_marquardt(pr, pr.p0).p;
-    Eigen::VectorXd g(p.size());
-    for (int it = 0; it < 50; ++it) {
-      for (std::size_t i = 0; i < pr.x.size(); ++i) {
-        const double sx = std::isfinite(pr.x_sigma[i]) ? pr.x_sigma[i] : 0.0;
-        const double h = 1e-6 * pr.x[i];
-        const double slope = (pr.model(pr.x[i] + h, p, g) - pr.model(pr.x[i] - h, p, g)) / (2 * h);
-        pr.sigma[i] = std::hypot(sy[i], slope * sx);
-      }
-      const Eigen::VectorXd pn = levenberg_marquardt(pr, p).p;
-      const bool settled = ((pn - p).array().abs() <= 1e-12 * (p.array().abs() + 1e-12)).all();
-      p = pn;
-      if (settled) break;
-    }
-    pr.p0 = p;
+    iterate_effective_variance(pr);
   }
   const std::vector<int> idx = free_indices(pr);
   const int n = static_cast<int>(pr.x.size()), m = static_cast<int>(idx.size());

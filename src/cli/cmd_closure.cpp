@@ -114,79 +114,73 @@ std::string fmt(double v) {
   return buf;
 }
 
-int closure_command() {
-  ClosureRegistry::instance().get(opt.model, {}, "MODEL");
-  if (opt.csv && opt.json) throw InputError("segflow closure: give --csv or --json, not both");
-  const InertiaRange range = parse_inertia_range(opt.I_range, opt.log_spaced);
-  auto S = make_setup();
-  if (opt.pressure > 0.0) S->pressure = opt.pressure;
-  const ClosureSweep sw = sweep_closure(*S->closure, S->mix(), S->rheology(), S->pressure, range, opt.omega);
-  const auto warnings = sw.distinct_warnings();
-  const Mixture& m = S->mix();
+constexpr const char* kHeader[] = {"I", "gamma_dot_1/s", "P_Pa", "phi", "z", "T_bar", "w_s_m/s", "w_s/sqrt(g*d)"};
 
-  if (opt.json) {
-    nlohmann::json j;
-    j["model"] = opt.model;
-    j["source"] = S->source;
-    j["terms"] = sw.terms;
-    j["parameter_set"] = S->choice.json();
-    j["mixture"] = {{"species1", {{"name", m.s1.name}, {"d_eff_m", m.s1.d_eff}, {"rho_kg_per_m3", m.s1.rho}}},
-                    {"species2", {{"name", m.s2.name}, {"d_eff_m", m.s2.d_eff}, {"rho_kg_per_m3", m.s2.rho}}},
-                    {"c0", m.c0},
-                    {"surface_tension_N_per_m", m.surface_tension}};
-    j["bulk"] = {{"d_m", sw.d_bulk}, {"rho_kg_per_m3", sw.rho_bulk}, {"g_m_per_s2", sw.g}};
-    j["pressure_Pa"] = sw.pressure;
-    j["input_warnings"] = S->input_warnings;
-    j["warnings"] = warnings;
-    auto& pts = j["points"] = nlohmann::json::array();
-    for (const auto& p : sw.points)
-      pts.push_back({{"I", p.I},
-                     {"shear_rate_1_per_s", p.shear_rate},
-                     {"pressure_Pa", p.pressure},
-                     {"phi", p.phi},
-                     {"z", p.z},
-                     {"T_bar", p.T_bar},
-                     {"w_s_m_per_s", p.w_s},
-                     {"w_s_over_sqrt_gd", p.w_s_scaled},
-                     {"warnings", p.warnings}});
-    if (opt.omega > 0.0) {
-      j["omega_rad_per_s"] = opt.omega;
-      for (std::size_t i = 0; i < sw.points.size(); ++i) {
-        pts[i]["f_Hz"] = sw.points[i].f;
-        pts[i]["f_crit_Hz"] = sw.points[i].f_crit;
-        pts[i]["f_over_f_crit"] = sw.points[i].f_over_f_crit;  // +inf -> null in JSON: no segregation
-      }
+void print_json(const Setup& S, const ClosureSweep& sw, const std::vector<std::string>& warnings) {
+  const Mixture& m = S.mix();
+  nlohmann::json j;
+  j["model"] = opt.model;
+  j["source"] = S.source;
+  j["terms"] = sw.terms;
+  j["parameter_set"] = S.choice.json();
+  j["mixture"] = {{"species1", {{"name", m.s1.name}, {"d_eff_m", m.s1.d_eff}, {"rho_kg_per_m3", m.s1.rho}}},
+                  {"species2", {{"name", m.s2.name}, {"d_eff_m", m.s2.d_eff}, {"rho_kg_per_m3", m.s2.rho}}},
+                  {"c0", m.c0},
+                  {"surface_tension_N_per_m", m.surface_tension}};
+  j["bulk"] = {{"d_m", sw.d_bulk}, {"rho_kg_per_m3", sw.rho_bulk}, {"g_m_per_s2", sw.g}};
+  j["pressure_Pa"] = sw.pressure;
+  j["input_warnings"] = S.input_warnings;
+  j["warnings"] = warnings;
+  auto& pts = j["points"] = nlohmann::json::array();
+  for (const auto& p : sw.points)
+    pts.push_back({{"I", p.I},
+                   {"shear_rate_1_per_s", p.shear_rate},
+                   {"pressure_Pa", p.pressure},
+                   {"phi", p.phi},
+                   {"z", p.z},
+                   {"T_bar", p.T_bar},
+                   {"w_s_m_per_s", p.w_s},
+                   {"w_s_over_sqrt_gd", p.w_s_scaled},
+                   {"warnings", p.warnings}});
+  if (opt.omega > 0.0) {
+    j["omega_rad_per_s"] = opt.omega;
+    for (std::size_t i = 0; i < sw.points.size(); ++i) {
+      pts[i]["f_Hz"] = sw.points[i].f;
+      pts[i]["f_crit_Hz"] = sw.points[i].f_crit;
+      pts[i]["f_over_f_crit"] = sw.points[i].f_over_f_crit;  // +inf -> null in JSON: no segregation
     }
-    std::cout << j.dump(2) << "\n";
-    return 0;
   }
-  const char* header[] = {"I", "gamma_dot_1/s", "P_Pa", "phi", "z", "T_bar", "w_s_m/s", "w_s/sqrt(g*d)"};
-  if (opt.csv) {
-    std::cout << "# segflow closure " << opt.model << " on " << S->source << "; bulk d = " << fmt(sw.d_bulk)
-              << " m, rho = " << fmt(sw.rho_bulk) << " kg/m^3\n";
-    std::cout << "# parameter set: " << S->choice.summary_line() << "\n";
-    for (const auto& t : sw.terms) std::cout << "# term: " << t << "\n";
-    for (const auto& w : S->input_warnings) std::cout << "# warning: " << w << "\n";
-    for (const auto& w : warnings) std::cout << "# warning: " << w << "\n";
-    for (std::size_t i = 0; i < 8; ++i) std::cout << (i ? "," : "") << header[i];
-    std::cout << (opt.omega > 0.0 ? ",f_Hz,f_crit_Hz,f/f_crit\n" : "\n");
-    for (const auto& p : sw.points) {
-      std::cout << fmt(p.I) << "," << fmt(p.shear_rate) << "," << fmt(p.pressure) << "," << fmt(p.phi) << ","
-                << fmt(p.z) << "," << fmt(p.T_bar) << "," << fmt(p.w_s) << "," << fmt(p.w_s_scaled);
-      if (opt.omega > 0.0) std::cout << "," << fmt(p.f) << "," << fmt(p.f_crit) << "," << fmt(p.f_over_f_crit);
-      std::cout << "\n";
-    }
-    return 0;
+  std::cout << j.dump(2) << "\n";
+}
+
+void print_csv(const Setup& S, const ClosureSweep& sw, const std::vector<std::string>& warnings) {
+  std::cout << "# segflow closure " << opt.model << " on " << S.source << "; bulk d = " << fmt(sw.d_bulk)
+            << " m, rho = " << fmt(sw.rho_bulk) << " kg/m^3\n";
+  std::cout << "# parameter set: " << S.choice.summary_line() << "\n";
+  for (const auto& t : sw.terms) std::cout << "# term: " << t << "\n";
+  for (const auto& w : S.input_warnings) std::cout << "# warning: " << w << "\n";
+  for (const auto& w : warnings) std::cout << "# warning: " << w << "\n";
+  for (std::size_t i = 0; i < 8; ++i) std::cout << (i ? "," : "") << kHeader[i];
+  std::cout << (opt.omega > 0.0 ? ",f_Hz,f_crit_Hz,f/f_crit\n" : "\n");
+  for (const auto& p : sw.points) {
+    std::cout << fmt(p.I) << "," << fmt(p.shear_rate) << "," << fmt(p.pressure) << "," << fmt(p.phi) << ","
+              << fmt(p.z) << "," << fmt(p.T_bar) << "," << fmt(p.w_s) << "," << fmt(p.w_s_scaled);
+    if (opt.omega > 0.0) std::cout << "," << fmt(p.f) << "," << fmt(p.f_crit) << "," << fmt(p.f_over_f_crit);
+    std::cout << "\n";
   }
-  std::cout << "closure " << opt.model << " on " << S->source << ": " << m.s1.name << " (d_eff " << fmt(m.s1.d_eff)
+}
+
+void print_table(const Setup& S, const ClosureSweep& sw, const std::vector<std::string>& warnings) {
+  const Mixture& m = S.mix();
+  std::cout << "closure " << opt.model << " on " << S.source << ": " << m.s1.name << " (d_eff " << fmt(m.s1.d_eff)
             << " m, " << fmt(m.s1.rho) << " kg/m^3) over " << m.s2.name << " (d_eff " << fmt(m.s2.d_eff) << " m, "
             << fmt(m.s2.rho) << " kg/m^3), c = " << fmt(sw.c) << ", P = " << fmt(sw.pressure) << " Pa\n";
   std::cout << "I = gamma_dot d sqrt(rho/P) with bulk d = " << fmt(sw.d_bulk) << " m, rho = " << fmt(sw.rho_bulk)
             << " kg/m^3\n";
-  std::cout << "parameter set: " << S->choice.summary_line() << "\n";
+  std::cout << "parameter set: " << S.choice.summary_line() << "\n";
   for (const auto& t : sw.terms) std::cout << "term: " << t << "\n";
   std::cout << "\n";
-  for (const char* h : header) std::printf("%14s", h);
+  for (const char* h : kHeader) std::printf("%14s", h);
   if (opt.omega > 0.0) std::printf("%14s%14s%14s", "f_Hz", "f_crit_Hz", "f/f_crit");
   std::printf("\n");
   for (const auto& p : sw.points) {
@@ -196,8 +190,21 @@ int closure_command() {
     std::printf("\n");
   }
   std::fflush(stdout);
-  for (const auto& w : S->input_warnings) std::cout << "warning: " << w << "\n";
+  for (const auto& w : S.input_warnings) std::cout << "warning: " << w << "\n";
   for (const auto& w : warnings) std::cout << "warning: " << w << "\n";
+}
+
+int closure_command() {
+  ClosureRegistry::instance().get(opt.model, {}, "MODEL");
+  if (opt.csv && opt.json) throw InputError("segflow closure: give --csv or --json, not both");
+  const InertiaRange range = parse_inertia_range(opt.I_range, opt.log_spaced);
+  auto S = make_setup();
+  if (opt.pressure > 0.0) S->pressure = opt.pressure;
+  const ClosureSweep sw = sweep_closure(*S->closure, S->mix(), S->rheology(), S->pressure, range, opt.omega);
+  const auto warnings = sw.distinct_warnings();
+  if (opt.json) print_json(*S, sw, warnings);
+  else if (opt.csv) print_csv(*S, sw, warnings);
+  else print_table(*S, sw, warnings);
   return 0;
 }
 

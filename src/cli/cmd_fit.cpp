@@ -195,23 +195,23 @@ void save_plot(const std::string& path, const std::vector<FitResult>& fits) {
 
 // --- command ---------------------------------------------------------------------------------
 
-int fit_command() {
-  if (opt.csv.empty() == opt.dem.empty()) throw InputError("segflow fit: give --csv FILE or --dem FILE..., not both");
-  const ParamValues fixed = parse_sets();
-  RheologyData data;
-  std::string source;
+// The measured states, from --csv or --dem; `source` names them for messages.
+RheologyData read_data(std::string& source) {
   if (!opt.csv.empty()) {
-    data = read_rheology_csv(opt.csv);
     source = opt.csv;
-  } else {
-    if (opt.z_series != "z" && opt.z_series != "z_nonrattler")
-      throw InputError("--dem-z: '" + opt.z_series + "', expected z or z_nonrattler");
-    DemReadOptions ro;
-    ro.z_series = opt.z_series;
-    data = read_shear_cell_hdf5(opt.dem, ro);
-    for (const auto& f : opt.dem) source += (source.empty() ? "" : " ") + f;
+    return read_rheology_csv(opt.csv);
   }
-  // Which functions: --fit, or every one the data measured.
+  if (opt.z_series != "z" && opt.z_series != "z_nonrattler")
+    throw InputError("--dem-z: '" + opt.z_series + "', expected z or z_nonrattler");
+  DemReadOptions ro;
+  ro.z_series = opt.z_series;
+  RheologyData data = read_shear_cell_hdf5(opt.dem, ro);
+  for (const auto& f : opt.dem) source += (source.empty() ? "" : " ") + f;
+  return data;
+}
+
+// Which functions: --fit, or every one the data measured.
+std::set<std::string> wanted_functions(const RheologyData& data, const std::string& source) {
   auto has = [&](double RheologyPoint::*m) {
     return std::any_of(data.points.begin(), data.points.end(), [&](const RheologyPoint& p) { return std::isfinite(p.*m); });
   };
@@ -222,17 +222,21 @@ int fit_command() {
     for (const auto& f : kFunctions)
       if (has(column.at(f))) wanted.insert(f);
     if (wanted.empty()) throw InputError(source + ": no column to fit (z, phi, T_bar or w_s)");
-  } else {
-    std::stringstream ss(opt.fit);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-      if (!column.count(item)) throw InputError("--fit: unknown function '" + item + "'; expected z, phi, T, k");
-      if (!has(column.at(item)))
-        throw InputError("--fit " + item + ": " + source + " has no " +
-                         (item == "T" ? "T_bar" : item == "k" ? "w_s" : item) + " values");
-      wanted.insert(item);
-    }
+    return wanted;
   }
+  std::stringstream ss(opt.fit);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!column.count(item)) throw InputError("--fit: unknown function '" + item + "'; expected z, phi, T, k");
+    if (!has(column.at(item)))
+      throw InputError("--fit " + item + ": " + source + " has no " +
+                       (item == "T" ? "T_bar" : item == "k" ? "w_s" : item) + " values");
+    wanted.insert(item);
+  }
+  return wanted;
+}
+
+std::vector<FitResult> run_fits(const RheologyData& data, const std::set<std::string>& wanted, const ParamValues& fixed) {
   FitOptions fo;
   fo.fixed = fixed;
   fo.fit_I_c = opt.fit_I_c;
@@ -247,6 +251,27 @@ int fit_command() {
     FitResult k = fit_density_prefactor(data, merged_rheology(fits, fixed), fo, z_fit);
     fits.push_back(std::move(k));
   }
+  return fits;
+}
+
+void print_summary(const RheologyData& data, const std::string& source, const std::vector<FitResult>& fits,
+                   const std::string& toml, const std::string& written) {
+  std::cout << "segflow fit: " << data.points.size() << " points from " << source << "\n";
+  for (const auto& f : fits) {
+    std::cout << "  " << f.function << ": " << f.equation << "\n    " << param_line(f) << "  (" << f.n_points
+              << " points, " << (f.weighted ? "reduced chi2 " : "unweighted, residual variance ")
+              << fmt(f.reduced_chi2, "%.3g") << ")\n";
+  }
+  std::cout << "\n" << toml << "\nwrote " << written << "\n";
+}
+
+int fit_command() {
+  if (opt.csv.empty() == opt.dem.empty()) throw InputError("segflow fit: give --csv FILE or --dem FILE..., not both");
+  const ParamValues fixed = parse_sets();
+  std::string source;
+  const RheologyData data = read_data(source);
+  const std::set<std::string> wanted = wanted_functions(data, source);
+  const std::vector<FitResult> fits = run_fits(data, wanted, fixed);
 
   std::vector<std::string> warnings = data.warnings;
   for (const auto& f : fits) warnings.insert(warnings.end(), f.warnings.begin(), f.warnings.end());
@@ -272,18 +297,8 @@ int fit_command() {
   write_atomically(json_path, j.dump(2) + "\n");
   if (!opt.no_plot) save_plot(png_path, fits);
 
-  if (opt.json) {
-    std::cout << j.dump(2) << "\n";
-  } else {
-    std::cout << "segflow fit: " << data.points.size() << " points from " << source << "\n";
-    for (const auto& f : fits) {
-      std::cout << "  " << f.function << ": " << f.equation << "\n    " << param_line(f) << "  (" << f.n_points
-                << " points, " << (f.weighted ? "reduced chi2 " : "unweighted, residual variance ")
-                << fmt(f.reduced_chi2, "%.3g") << ")\n";
-    }
-    std::cout << "\n" << toml << "\nwrote " << toml_path << ", " << json_path << (opt.no_plot ? "" : ", " + png_path)
-              << "\n";
-  }
+  if (opt.json) std::cout << j.dump(2) << "\n";
+  else print_summary(data, source, fits, toml, toml_path + ", " + json_path + (opt.no_plot ? "" : ", " + png_path));
   for (const auto& w : warnings) std::cerr << "segflow fit: warning: " << w << "\n";
   return 0;
 }
