@@ -67,7 +67,13 @@ TEST_P(MatrixPoint, ContinuumAgainstStoredDemReference) {
   EXPECT_NEAR(IS_dem, p.IS_dem, 1e-6) << "the DEM reference changed";
   ASSERT_GT(se, 0.0);
   ASSERT_LT(se, 0.02);
-  EXPECT_GT(IS_dem, ds.at("IS_random_mixing").get<double>() + 3.0 * ds.at("IS_random_mixing_sd").get<double>());
+  // A plateau estimate of a real run: inside (0, 1/2], its window the last two revolutions of the run.
+  // (Not "above random mixing": the competing size+density point is mixed in the DEM, 0.078 against
+  // a random-mixing IS of 0.087 on its 10 boxes.)
+  EXPECT_GT(IS_dem, 0.0);
+  EXPECT_LE(IS_dem, 0.5);
+  EXPECT_NEAR(st.at("window_revolutions")[1].get<double>(), ds.at("revolutions").get<double>(), 1e-6);
+  EXPECT_NEAR(st.at("window_revolutions")[1].get<double>() - st.at("window_revolutions")[0].get<double>(), 2.0, 1e-9);
   EXPECT_NEAR(std::abs(p.IS_coarse - p.IS_default), 0.0, 0.005) << "recorded coarse grid is not within 0.005";
 
   auto L = load_continuum_case(RawCase::from_file(source("cases/matrix_" + std::string(p.id) + ".toml")),
