@@ -1,11 +1,13 @@
-// Building blocks: Godunov flux, coloured Jacobian, IS, plateau detection.
+// Building blocks: Godunov flux, coloured Jacobian, IS, plateau detection, decay modes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "continuum/face_flux.hpp"
 #include "measure/intensity.hpp"
 #include "shear_cell_fixture.hpp"
+#include "time/delay_mode.hpp"
 
 using namespace segflow;
 
@@ -87,4 +89,61 @@ TEST(Plateau, FindsTheFlatTailOfANoisyRelaxation) {
   EXPECT_LT(p.t_start, 10.0);  // and the search covers only the first half
   EXPECT_NEAR(p.mean, 0.1, 4 * 0.005 / std::sqrt(p.samples) + 1e-3);
   EXPECT_NEAR(p.stddev, 0.005, 0.002);
+}
+
+namespace {
+// dx/dt = -a x(t) + b x(t - tau) and an inert y with dy/dt = x (nothing depends on y, like a
+// tumbler band's mean): the mode e^{-sigma t} gives the gain e^{sigma tau} on the delayed term.
+class ScalarDelay final : public FvSystem {
+ public:
+  double a = 1.0, b = 0.2, tau = 1.0, gain = 1.0;
+  std::size_t size() const override { return 2; }
+  void rhs(double, const double* c, double* d) override {
+    d[0] = -a * c[0] + b * gain * c[0];
+    d[1] = c[0];
+  }
+  SparsityPattern jacobian_pattern() const override { return SparsityPattern::from_row_stencils({{0}, {0, 1}}); }
+  const std::vector<double>& mass_weights() const override { return w_; }
+
+ private:
+  std::vector<double> w_{1.0, 1.0};
+};
+
+// -tridiag(-1, 2, -1): eigenvalues -(2 - 2 cos(k pi / 4)), k = 1..3.
+class Tridiagonal final : public FvSystem {
+ public:
+  std::size_t size() const override { return 3; }
+  void rhs(double, const double* c, double* d) override {
+    d[0] = -2 * c[0] + c[1];
+    d[1] = c[0] - 2 * c[1] + c[2];
+    d[2] = c[1] - 2 * c[2];
+  }
+  SparsityPattern jacobian_pattern() const override {
+    return SparsityPattern::from_row_stencils({{0, 1}, {0, 1, 2}, {1, 2}});
+  }
+  const std::vector<double>& mass_weights() const override { return w_; }
+
+ private:
+  std::vector<double> w_{1.0, 1.0, 1.0};
+};
+}  // namespace
+
+TEST(DelayMode, ScalarDelayEquationAndAMatrixWithoutDelay) {
+  // sigma = a - b e^{sigma tau}: the root by bisection, against the secant on mu(sigma). The
+  // coloured FD Jacobian of a linear rhs is exact to round-off, hence the 1e-7 tolerance.
+  ScalarDelay s;
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 100; ++k) ((0.5 * (lo + hi) - s.a + s.b * std::exp(0.5 * (lo + hi) * s.tau)) < 0 ? lo : hi) = 0.5 * (lo + hi);
+  const DecayMode m = slowest_decay(
+      [&](double sigma) -> FvSystem& {
+        s.gain = std::exp(sigma * s.tau);
+        return s;
+      },
+      {0.3, 0.0}, 0.5);
+  ASSERT_TRUE(m.found) << m.message;
+  EXPECT_NEAR(m.sigma, lo, 1e-7);  // the inert y (eigenvalue 0) is deflated, not found
+  Tridiagonal t;
+  const DecayMode e = slowest_decay([&](double) -> FvSystem& { return t; }, {0.0, 0.0, 0.0}, 0.5);
+  ASSERT_TRUE(e.found) << e.message;
+  EXPECT_NEAR(e.sigma, 2.0 - std::sqrt(2.0), 1e-7);
 }

@@ -1,6 +1,7 @@
 // Parameter sweeps: each grid point equals the single run, and bad points stop before any run.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -34,6 +35,7 @@ TEST(Sweep, PointsEqualSingleRunsAndISGrowsWithSegregationVelocity) {
     ASSERT_TRUE(cont.points[k].ok) << cont.points[k].error;
     auto o = base;
     o.push_back({"closure.w_s", s.points[k].values[0]});
+    o.push_back({"numerics.t_steady", "none"});  // a sweep's default
     auto L = load_continuum_case(RawCase::from_file(path), o);
     const auto single = run_continuum(*L->problem, L->numerics);
     EXPECT_EQ(single.IS_steady, s.points[k].result.IS_steady);  // deterministic: bit-identical
@@ -44,6 +46,27 @@ TEST(Sweep, PointsEqualSingleRunsAndISGrowsWithSegregationVelocity) {
   }
   const std::string csv = sweep_csv(s);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 rows
+}
+
+TEST(Sweep, SkipsTheTimeIntegrationUnlessAskedAndFindsTheSameSteadyStates) {
+  // A sweep's default is numerics.t_steady = none: no CVODE step, no t_steady; asked for, t_steady
+  // is back and the steady IS is the same root to the Newton tolerance.
+  const std::string path = resolve_case_path("tumbler");
+  const auto axis = parse_sweep_axis("geometry.fill=0.3,0.5");
+  const auto fast = run_sweep(path, {}, {axis}, 2, false);
+  const auto full = run_sweep(path, {{"numerics.t_steady", "integrate"}}, {axis}, 2, false);
+  ASSERT_EQ(fast.points.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_TRUE(fast.points[k].ok && full.points[k].ok);
+    const auto& f = fast.points[k].result;
+    const auto& g = full.points[k].result;
+    EXPECT_TRUE(f.newton.converged);
+    EXPECT_EQ(f.stats.steps, 0);
+    EXPECT_TRUE(std::isnan(f.t_steady));
+    EXPECT_GT(g.stats.steps, 0);
+    EXPECT_GT(g.t_steady, 0.0);
+    EXPECT_NEAR(f.IS_steady, g.IS_steady, 1e-5);  // numerics.steady_tol of cases/tumbler.toml
+  }
 }
 
 TEST(Sweep, BadGridPointIsRejectedBeforeAnyRun) {
@@ -63,7 +86,8 @@ TEST(Sweep, FroudeScaleUpKeepsTheFroudeNumberAndEqualsTheSingleRuns) {
   EXPECT_NEAR(std::stod(s.points[1].derived_box), 0.04, 1e-12);
   EXPECT_NEAR(s.points[1].froude, s.points[0].froude, 1e-12 * s.points[0].froude);
   auto o = base;
-  o.insert(o.end(), {{"geometry.diameter", "0.6"}, {"flow.rpm", s.points[1].derived_rpm}, {"output.box_size", "0.04"}});
+  o.insert(o.end(), {{"geometry.diameter", "0.6"}, {"flow.rpm", s.points[1].derived_rpm}, {"output.box_size", "0.04"},
+                     {"numerics.t_steady", "none"}});  // a sweep's default
   auto L = load_continuum_case(RawCase::from_file(path), o);
   EXPECT_EQ(run_continuum(*L->problem, L->numerics).IS_steady, s.points[1].result.IS_steady);
   const std::string csv = sweep_csv(s);

@@ -43,6 +43,10 @@ Schema continuum_schema(const std::string& geometry, const std::string& closure,
   s.add(real_key("numerics.accuracy", "-", 0.0, 0.0, 0.5,
                  "relative accuracy of the steady IS that picks the grid: the grid doubles from the companion until the "
                  "Richardson estimate is below it (0: the case's grid)"));
+  s.add(string_key("numerics.t_steady", std::string("integrate"), {"integrate", "none"},
+                   "Newton path: integrate (the time integration from the initial state, on the companion grid with grid "
+                   "sequencing, gives t_steady, the time after which IS stays within 1 % of its steady value) or none (no "
+                   "time integration: Newton from the initial state; t_steady is not reported; the default of a sweep)"));
   s.add_table_doc("initial", "Initial state.");
   s.add(string_key("initial.state", std::string("mixed"), {"mixed", "segregated", "inverted"},
                    "mixed: c = c0 everywhere; segregated: species 1 on top; inverted: species 1 at the bottom"));
@@ -90,6 +94,7 @@ std::unique_ptr<LoadedCase> load_continuum_case(RawCase raw, const std::vector<O
   L.numerics.warmup = c.real("numerics.warmup");
   L.numerics.grid_sequencing = c.boolean("numerics.grid_sequencing");
   L.numerics.accuracy = c.real("numerics.accuracy");
+  L.numerics.t_steady = c.str("numerics.t_steady") == "integrate";
   ProblemInputs in;
   in.c = &L.resolved;
   in.mixture = &L.mixture;

@@ -26,6 +26,7 @@ struct NumericsOptions {
   double warmup = 0.0;                   // s; 0: the problem's newton_warmup()
   bool grid_sequencing = true;           // Newton path: solve a half-resolution companion first
   double accuracy = 0.0;                 // relative IS tolerance that picks the grid (0: the case's grid)
+  bool t_steady = true;                  // Newton path: time-integrate for t_steady (false: Newton from the initial state, no time)
 };
 
 struct LoadedCase {

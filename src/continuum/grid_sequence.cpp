@@ -95,7 +95,7 @@ bool run_sequence(ContinuumProblem& companion, const std::vector<ContinuumProble
   r = run_ladder(companion, copt, progress_bar);
   if (!r.newton.converged) return false;
   const std::string companion_path = r.path;
-  r.t_steady_resolution = companion.resolution();
+  r.t_steady_resolution = opt.t_steady ? companion.resolution() : 0;
   r.grids = {grid_of(companion, r.IS_steady, r.newton.iters)};
   const ContinuumProblem* coarse = &companion;
   std::vector<double> c_coarse = r.c_final, c;

@@ -42,6 +42,10 @@ class ContinuumProblem {
   // reconstruction, smooth fluxes) and back. The steady solve uses its root as a continuation
   // start when Newton on the second-order scheme fails (its limiters' kinks). false: no variant.
   virtual bool set_low_order(bool /*on*/) { return false; }
+  // The time system linearised about the steady state c for modes e^{-sigma t}: a system whose
+  // Jacobian at c is that linearisation (a delay tau becomes the gain e^{sigma tau} on the
+  // departure from c). Default: the system itself (no memory). Valid until the next call.
+  virtual FvSystem& mode_system(double /*sigma*/, const double* /*c*/) { return system(); }
   // From now on, observe c at time t as a state held for all time (for the writers).
   virtual void adopt_steady_state(double /*t*/, const double* /*c*/) {}
   // CVODE warm-up before the Newton solve, s: long enough for the transient to have the shape of

@@ -328,12 +328,12 @@ void ContinuumRun::accept_steady(const std::vector<double>& c, double t_warm, co
   r_.IS_steady = r_.IS_final = I.IS;
   r_.IS_steady_normalized = I.normalized;
   r_.steady_reached = true;
-  r_.t_steady = settling_time(r_.t, r_.IS, I.IS);
-  for (int chunk = 1; r_.t_steady < 0.0 && chunk < kSettleBudget && cv_.time() < horizon_; ++chunk) {
+  r_.t_steady = opt_.t_steady ? settling_time(r_.t, r_.IS, I.IS) : NAN;
+  for (int chunk = 1; opt_.t_steady && r_.t_steady < 0.0 && chunk < kSettleBudget && cv_.time() < horizon_; ++chunk) {
     integrate(std::min(horizon_, cv_.time() + t_warm), false, 0.9, 0.9);
     r_.t_steady = settling_time(r_.t, r_.IS, I.IS);
   }
-  if (r_.t_steady < 0.0) {
+  if (opt_.t_steady && r_.t_steady < 0.0) {
     std::ostringstream w;
     w << "IS(t) was not within 1 % of the steady IS by t = " << cv_.time()
       << " s of time integration; the steady IS is exact, the time to reach it is unknown";
@@ -355,10 +355,20 @@ bool ContinuumRun::steady_by_newton() {
     r_.warnings.push_back("no Newton steady solve: " + p_.steady_unavailable() + "; used time integration");
     return false;
   }
+  std::vector<double> c = c0_;
+  std::string how;
+  if (!opt_.t_steady) {  // no time wanted: Newton from the initial state first, the warm-up only if it fails
+    SteadyStats st;
+    if (newton_from_guess(p_, opt_, c, st, how)) {
+      r_.newton = st;
+      accept_steady(c, 0.0, how + " from the initial state (numerics.t_steady = none: no time integration)");
+      return true;
+    }
+    r_.warnings.push_back("Newton from the initial state did not converge (" + st.message + "); warmed up by CVODE");
+  }
   const double t_warm = std::min(horizon_, opt_.warmup > 0.0 ? opt_.warmup : p_.newton_warmup());
   integrate(t_warm, false, 0.0, 0.9);  // warm-up
-  std::vector<double> c = warm_state();
-  std::string how;
+  c = warm_state();
   if (newton_ladder(*steady, c, t_warm, how)) {
     accept_steady(c, t_warm, how);
     return true;

@@ -14,6 +14,7 @@
 namespace segflow {
 
 namespace {
+constexpr const char* kTSteadyKey = "numerics.t_steady";
 std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.10g", v);
@@ -99,10 +100,16 @@ SweepPlan plan_sweep(const std::string& case_path, const std::vector<Override>& 
     throw InputError("--scale-boxes needs a --scale rule");
   }
   plan.overrides.resize(total);
+  // A sweep tabulates steady states: no time integration for t_steady unless the case or --set asks.
+  std::vector<Override> base_o = base;
+  bool t_steady_given = raw.peek_string(kTSteadyKey).has_value();
+  for (const auto& b : base) t_steady_given = t_steady_given || b.path == kTSteadyKey;
+  for (const auto& a : axes) t_steady_given = t_steady_given || a.key == kTSteadyKey;
+  if (!t_steady_given) base_o.push_back({kTSteadyKey, "none"});
   for (std::size_t k = 0; k < total; ++k) {
     SweepPoint p;
     std::size_t rest = k;
-    std::vector<Override> o = base;
+    std::vector<Override> o = base_o;
     for (std::size_t ax = axes.size(); ax-- > 0;) {
       const auto& vals = axes[ax].values;
       p.values.insert(p.values.begin(), vals[rest % vals.size()]);
@@ -203,7 +210,7 @@ std::string sweep_csv(const SweepResult& s) {
       if (ch == '"') ch = '\'';
     if (p.ok)
       os << "1," << num(r.IS_steady) << "," << num(r.IS_steady_normalized) << "," << num(r.plateau.stddev) << ","
-         << num(r.t_steady) << "," << r.steady_reached << "," << num(r.mass_error) << "," << num(r.c_min) << ","
+         << (std::isfinite(r.t_steady) ? num(r.t_steady) : "") << "," << r.steady_reached << "," << num(r.mass_error) << "," << num(r.c_min) << ","
          << num(r.c_max) << "," << r.stats.steps << "," << r.stats.rhs_evals << "," << r.stats.jac_evals << ","
          << num(r.wall_s) << ",\"" << w << "\"\n";
     else

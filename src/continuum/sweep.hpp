@@ -53,7 +53,9 @@ struct SweepPlan {
   std::vector<std::vector<Override>> overrides;  // per point, row-major over the axes
   SweepResult result;                             // axes, rule and points (values; not run)
 };
-// Validates every grid point (InputError before any run).
+// Validates every grid point (InputError before any run). Unless the case file, `base` or an axis
+// sets numerics.t_steady, every point gets numerics.t_steady = none (steady states only, no time
+// integration); --set numerics.t_steady=integrate brings t_steady back.
 SweepPlan plan_sweep(const std::string& case_path, const std::vector<Override>& base, const std::vector<SweepAxis>& axes,
                      const ScaleRule& rule = {});
 // Neighbours along the last axis, one chain per combination of the other axes: the order in

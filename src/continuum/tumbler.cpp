@@ -228,7 +228,9 @@ void TumblerProblem::evaluate(double t, const double* c, double* dcdt, bool stea
   }
   for (std::size_t k = 0; k < nb; ++k) {
     const double c_out = c[grid_.outflow_cell(k)];
-    cin_[k] = steady ? c_out : bed_.value(k, t - tau[k], t, c_out);
+    cin_[k] = steady ? c_out
+              : mode_ ? mode_base_[k] + mode_gain_[k] * (c_out - mode_base_[k])
+                      : bed_.value(k, t - tau[k], t, c_out);
   }
   // Column faces: along a tube only, upwind (the layer flows in +x).
   for (std::size_t f = 0; f < U.size(); ++f) {
@@ -266,6 +268,21 @@ void TumblerProblem::evaluate(double t, const double* c, double* dcdt, bool stea
   // Steady limit: b = c_out, written as a rate so that every row has units of 1/s.
   for (std::size_t k = 0; k < nb; ++k)
     dcdt[n_layer + k] = (c[grid_.outflow_cell(k)] - (steady ? c[n_layer + k] : cin_[k])) / tau[k];
+}
+
+FvSystem& TumblerProblem::mode_system(double sigma, const double* c) {
+  mode_base_ = outflows(c);
+  mode_gain_.resize(grid_.bands());
+  for (std::size_t k = 0; k < grid_.bands(); ++k) mode_gain_[k] = std::exp(sigma * grid_.band_transit()[k]);
+  return mode_view_;
+}
+
+void TumblerProblem::ModeView::rhs(double, const double* c, double* g) {
+  struct Guard {
+    bool& on;
+    ~Guard() { on = false; }
+  } guard{p_.mode_ = true};
+  p_.evaluate(0.0, c, g, false);
 }
 
 SparsityPattern TumblerProblem::jacobian_pattern() const {

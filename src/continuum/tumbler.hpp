@@ -73,6 +73,7 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
     return true;
   }
   void adopt_steady_state(double t, const double* c) override { bed_.hold(t, outflows(c)); }
+  FvSystem& mode_system(double sigma, const double* c) override;
   nlohmann::json regime() const override;
   std::vector<std::string> warnings() const override { return warnings_; }
   std::vector<std::string> closure_terms() const override { return closure_->terms(); }
@@ -117,6 +118,18 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
    private:
     TumblerProblem& p_;
   };
+  // The delay system linearised about a steady state (mode_system): inflow = base + gain (c_out - base).
+  class ModeView final : public FvSystem {
+   public:
+    explicit ModeView(TumblerProblem& p) : p_(p) {}
+    std::size_t size() const override { return p_.size(); }
+    void rhs(double, const double* c, double* g) override;
+    SparsityPattern jacobian_pattern() const override { return p_.jacobian_pattern(); }
+    const std::vector<double>& mass_weights() const override { return p_.mass_weights(); }
+
+   private:
+    TumblerProblem& p_;
+  };
   // rhs of the delay system (steady = false) or of its steady limit (steady = true).
   void evaluate(double t, const double* c, double* dcdt, bool steady);
   void build_faces();
@@ -142,6 +155,9 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   bool low_order_ = false;  // first order, donor-acceptor flux (steady-solve continuation only)
   std::vector<double> sx_, sy_, fx_, fy_, cin_;  // scratch of evaluate: slopes, fluxes, bed inflow
   SteadyView steady_view_{*this};
+  ModeView mode_view_{*this};
+  bool mode_ = false;                          // evaluate() inside ModeView::rhs
+  std::vector<double> mode_base_, mode_gain_;  // per band: steady outflow, e^{sigma tau}
 };
 
 }  // namespace segflow

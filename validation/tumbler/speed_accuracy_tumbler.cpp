@@ -7,11 +7,14 @@
 //     25 .. 800 cells. Errors against the tumbler's three-grid extrapolation (28/56/112) and the
 //     shear cell's exact IS.
 // Writes <out>.csv and <out>.png (CPU time against relative IS error, log-log, default marked).
-// Run: ./build/validation/tumbler/speed_accuracy_tumbler validation/tumbler/speed_accuracy [repeats]
+// Run: ./build/validation/tumbler/speed_accuracy_tumbler validation/tumbler/speed_accuracy [repeats] [main]
+// (`main`: part 1 alone, nothing written; `one key=value ...`: one configuration, repeats times;
+// `decay key=value ...`: the slowest real mode of the linearised delay system against IS(t))
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <string>
@@ -22,6 +25,7 @@
 #include "core/case_paths.hpp"
 #include "io/png_image.hpp"
 #include "measure/intensity.hpp"
+#include "time/delay_mode.hpp"
 
 using namespace segflow;
 
@@ -34,7 +38,8 @@ double cpu_s() {
 }
 
 struct Run {
-  double cpu = 0, wall = 0, IS = 0;
+  double cpu = 0, wall = 0, IS = 0, t_steady = 0, decay = NAN;
+  std::string decay_message;
   std::size_t grid = 0;
   std::string path;
 };
@@ -43,7 +48,18 @@ const char* kShearCell =
     "[geometry]\nkind = \"shear_cell\"\nheight = 0.135\n[closure]\nmodel = \"constant\"\nw_s = 0.001\n"
     "[diffusion]\nmodel = \"constant\"\nD = 6.75e-6\n[mixture]\nc0 = 0.3\n[output]\nboxes = 20\n";
 
-Run run(const std::string& case_name, const std::vector<std::string>& sets) {
+// The slowest real mode of the delay system linearised at the root (time/delay_mode.hpp), and
+// the rate at which IS(t) approaches its steady value over the second half of the series.
+void decay_of(Run& x, ContinuumProblem& P, const ContinuumResult& r) {
+  const DecayMode m = slowest_decay([&](double s) -> FvSystem& { return P.mode_system(s, r.c_final.data()); }, r.c_final,
+                                    P.relaxation_rate());
+  x.decay_message = m.message;
+  const std::size_t n = r.t.size(), k0 = n / 2;
+  const double d0 = std::abs(r.IS[k0] - r.IS_steady), d1 = std::abs(r.IS[n - 1] - r.IS_steady);
+  x.decay = n > 4 && d0 > 0 && d1 > 0 ? std::log(d0 / d1) / (r.t[n - 1] - r.t[k0]) : NAN;
+}
+
+Run run(const std::string& case_name, const std::vector<std::string>& sets, bool decay = false) {
   std::vector<Override> o;
   for (const auto& s : sets) o.push_back(parse_override(s));
   auto L = load_continuum_case(case_name == "shear_cell" ? RawCase::from_string(kShearCell, "shear_cell_exact")
@@ -56,6 +72,8 @@ Run run(const std::string& case_name, const std::vector<std::string>& sets) {
   x.cpu = cpu_s() - c0;
   x.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   x.IS = r.IS_steady;
+  x.t_steady = r.t_steady;
+  if (decay) decay_of(x, *L->problem, r);
   x.grid = L->problem->resolution();
   x.path = r.path;
   return x;
@@ -90,6 +108,26 @@ double shear_exact_IS() {
 int main(int argc, char** argv) {
   const std::string out = argc > 1 ? argv[1] : "speed_accuracy";
   const int repeats = argc > 2 ? std::max(3, std::atoi(argv[2])) : 5;
+  if (argc > 3 && std::string(argv[3]) == "one") {  // one configuration: --set overrides after `one`
+    std::vector<std::string> sets(argv + 4, argv + argc);
+    std::vector<double> cpu, wall;
+    Run x;
+    for (int k = 0; k < repeats; ++k) {
+      x = run("tumbler", sets);
+      cpu.push_back(x.cpu), wall.push_back(x.wall);
+    }
+    std::printf("CPU %s  wall %s  IS %.10f  t_steady %.4f  grid %zu\n%s\n", stats(cpu).c_str(), stats(wall).c_str(), x.IS,
+                x.t_steady, x.grid, x.path.c_str());
+    return 0;
+  }
+  if (argc > 3 && std::string(argv[3]) == "decay") {  // the linearised decay against IS(t), on the case's grid
+    std::vector<std::string> sets(argv + 4, argv + argc);
+    sets.push_back("numerics.grid_sequencing=false");
+    const Run x = run("tumbler", sets, true);
+    std::printf("t_steady %.4f s on grid %zu; IS(t) approach over the second half of the series %.4f 1/s; %s\n",
+                x.t_steady, x.grid, x.decay, x.decay_message.c_str());
+    return 0;
+  }
   // 1. A/B on the main job.
   std::vector<double> cpuA, wallA, cpuB, wallB;
   Run a, b;
@@ -104,6 +142,8 @@ int main(int argc, char** argv) {
   std::printf("  A old path    CPU %s  wall %s  IS %.10f\n", stats(cpuA).c_str(), stats(wallA).c_str(), a.IS);
   std::printf("  B sequencing  CPU %s  wall %s  IS %.10f\n", stats(cpuB).c_str(), stats(wallB).c_str(), b.IS);
   std::printf("  CPU ratio B/A %s\n", stats(ratio).c_str());
+  std::printf("  t_steady A %.4f s, B %.4f s\n", a.t_steady, b.t_steady);
+  if (argc > 3 && std::string(argv[3]) == "main") return 0;  // the A/B part alone
 
   // 2. Cost against error. Tumbler reference: extrapolation of 28/56/112 with their order.
   std::vector<std::pair<std::string, std::vector<std::string>>> tumbler_runs;
