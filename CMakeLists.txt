@@ -38,6 +38,11 @@ find_library(KLU_LIBRARY klu)
 if(NOT KLU_INCLUDE_DIR OR NOT KLU_LIBRARY)
   message(FATAL_ERROR "segflow needs SuiteSparse KLU. Install it with:  apt-get install libsuitesparse-dev")
 endif()
+# METIS nested dissection for large KLU systems (src/time/klu_ordering.hpp), through CHOLMOD.
+find_library(CHOLMOD_LIBRARY cholmod)
+if(NOT CHOLMOD_LIBRARY)
+  message(FATAL_ERROR "segflow needs SuiteSparse CHOLMOD (METIS ordering). Install it with:  apt-get install libsuitesparse-dev")
+endif()
 segflow_require(Eigen3 libeigen3-dev CONFIG)
 segflow_require(CLI11 libcli11-dev CONFIG)
 segflow_require(tomlplusplus libtomlplusplus-dev CONFIG)
@@ -84,6 +89,7 @@ target_link_libraries(segflow_base INTERFACE
   SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
   Eigen3::Eigen CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  ${KLU_LIBRARY} ${CHOLMOD_LIBRARY}
   ${HDF5_C_LIBRARIES} PkgConfig::CAIRO OpenMP::OpenMP_CXX)
 
 # The layers point one way (README, Layout): checked on every build, before anything compiles.

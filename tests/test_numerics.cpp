@@ -1,6 +1,7 @@
-// Building blocks: Godunov flux, coloured Jacobian, IS, plateau detection, decay modes.
+// Building blocks: Godunov flux, coloured Jacobian, IS, plateau detection, decay modes, KLU ordering.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -8,6 +9,7 @@
 #include "measure/intensity.hpp"
 #include "shear_cell_fixture.hpp"
 #include "time/delay_mode.hpp"
+#include "time/klu_ordering.hpp"
 
 using namespace segflow;
 
@@ -146,4 +148,50 @@ TEST(DelayMode, ScalarDelayEquationAndAMatrixWithoutDelay) {
   const DecayMode e = slowest_decay([&](double) -> FvSystem& { return t; }, {0.0, 0.0, 0.0}, 0.5);
   ASSERT_TRUE(e.found) << e.message;
   EXPECT_NEAR(e.sigma, 2.0 - std::sqrt(2.0), 1e-7);
+}
+
+TEST(KluOrdering, MetisSolvesAndLeavesLessFillThanTheNaturalOrderOnAGridLaplacian) {
+  // 5-point Laplacian on a 50 x 50 grid (+ I): nested dissection fills O(n log n), the natural
+  // (banded) order O(n^1.5); both factorisations solve to round-off.
+  const long m = 50, n = m * m;
+  std::vector<SuiteSparse_long> p{0}, idx;
+  std::vector<double> x;
+  for (long j = 0; j < n; ++j) {
+    const long c = j % m;
+    for (long i : {j - m, j - 1, j, j + 1, j + m}) {
+      if (i < 0 || i >= n || (i == j - 1 && c == 0) || (i == j + 1 && c == m - 1)) continue;
+      idx.push_back(i);
+      x.push_back(i == j ? 5.0 : -1.0);
+    }
+    p.push_back(static_cast<SuiteSparse_long>(idx.size()));
+  }
+  auto factor = [&](int ordering, std::vector<SuiteSparse_long>* perm) {
+    klu_l_common common;
+    klu_l_defaults(&common);
+    common.btf = 0;
+    common.ordering = ordering;
+    if (ordering == 3) common.user_order = &metis_klu_order;
+    klu_l_symbolic* sym = ordering == 3 ? klu_l_analyze(n, p.data(), idx.data(), &common)
+                                        : klu_l_analyze_given(n, p.data(), idx.data(), perm->data(), perm->data(), &common);
+    EXPECT_NE(sym, nullptr);
+    klu_l_numeric* num = klu_l_factor(p.data(), idx.data(), x.data(), sym, &common);
+    EXPECT_NE(num, nullptr);
+    std::vector<double> b(static_cast<std::size_t>(n), 1.0);
+    klu_l_solve(sym, num, n, 1, b.data(), &common);
+    double worst = 0.0;  // residual of A b = 1
+    for (long j = 0; j < n; ++j) {
+      double s = 0.0;
+      for (SuiteSparse_long k = p[j]; k < p[j + 1]; ++k) s += x[k] * b[static_cast<std::size_t>(idx[k])];
+      worst = std::max(worst, std::abs(s - 1.0));  // A is symmetric: row j = column j
+    }
+    EXPECT_LT(worst, 1e-12);
+    const long fill = num->lnz + num->unz;
+    klu_l_free_numeric(&num, &common);
+    klu_l_free_symbolic(&sym, &common);
+    return fill;
+  };
+  std::vector<SuiteSparse_long> natural(static_cast<std::size_t>(n));
+  for (long j = 0; j < n; ++j) natural[static_cast<std::size_t>(j)] = j;
+  const long fill_natural = factor(2, &natural), fill_metis = factor(3, nullptr);
+  EXPECT_LT(fill_metis, fill_natural / 2) << fill_metis << " vs " << fill_natural;
 }

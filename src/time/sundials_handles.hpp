@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "core/error.hpp"
+#include "time/klu_ordering.hpp"
 
 namespace segflow::sundials {
 
@@ -31,14 +32,14 @@ inline std::string flag_name(char* malloced) {
   return s;
 }
 
-// KLU on the sparse matrix A (checked here too), with the AMD ordering, not SUNDIALS' default
-// COLAMD: on the tumbler's pattern (the bed couples mirror cells across the layer) AMD leaves
-// less fill; the 112 x 56 steady solve runs 1.7x faster.
+// KLU on the sparse matrix A (checked here too). Ordering (time/klu_ordering.hpp): AMD, not
+// SUNDIALS' default COLAMD (on the tumbler's pattern, where the bed couples mirror cells across
+// the layer, AMD leaves 3x less fill), and METIS nested dissection on large systems.
 inline SolverPtr klu_solver(N_Vector y, SUNMatrix A, SUNContext ctx) {
   if (!A) throw NumericalError("cannot create the sparse matrix for KLU");
   SolverPtr LS(SUNLinSol_KLU(y, A, ctx));
   if (!LS) throw NumericalError("cannot create the KLU solver");
-  if (SUNLinSol_KLUSetOrdering(LS.get(), 0) != SUNLS_SUCCESS) throw NumericalError("KLU: cannot select the AMD ordering");
+  set_klu_ordering(LS.get(), static_cast<std::size_t>(N_VGetLength(y)));
   return LS;
 }
 

@@ -1,6 +1,6 @@
 // Fill-reducing orderings for the tumbler's steady Newton matrix (issue 14; not a test): KLU with
-// AMD (segflow's choice), COLAMD (SUNDIALS' default) and METIS nested dissection (through
-// CHOLMOD's cholmod_l_metis on the pattern of A + A', handed to KLU as a user ordering), on the
+// AMD, COLAMD (SUNDIALS' default) and METIS nested dissection (time/klu_ordering.hpp: CHOLMOD's
+// cholmod_l_metis on the pattern of A + A', handed to KLU as a user ordering), on the
 // matrix that kinsol_steady.cpp factors: the coloured FD Jacobian of the steady equations at the
 // initial state, rows scaled by the rate, the conserved row replaced by the mass weights.
 // Prints per grid: cells, nnz(A), nnz(L + U) and the min / median / max over `repeats` of one
@@ -8,7 +8,6 @@
 // Run: ./build/validation/benchmarks/ordering_tumbler [repeats] [cells_across ...]
 #include <algorithm>
 #include <chrono>
-#include <cholmod.h>
 #include <cstdio>
 #include <cstdlib>
 #include <klu.h>
@@ -17,6 +16,7 @@
 
 #include "continuum/continuum_case.hpp"
 #include "core/case_paths.hpp"
+#include "time/klu_ordering.hpp"
 
 using namespace segflow;
 
@@ -60,25 +60,6 @@ Csc newton_matrix(ContinuumProblem& P) {
   return A;
 }
 
-// METIS nested dissection of the block's A + A' (KLU calls this once per BTF block).
-SuiteSparse_long metis_order(SuiteSparse_long n, SuiteSparse_long* Ap, SuiteSparse_long* Ai, SuiteSparse_long* Perm,
-                             klu_l_common*) {
-  cholmod_common cc;
-  cholmod_l_start(&cc);
-  cholmod_sparse* A = cholmod_l_allocate_sparse(n, n, Ap[n], 1, 1, 0, CHOLMOD_PATTERN, &cc);
-  std::copy(Ap, Ap + n + 1, static_cast<SuiteSparse_long*>(A->p));
-  std::copy(Ai, Ai + Ap[n], static_cast<SuiteSparse_long*>(A->i));
-  cholmod_sparse* At = cholmod_l_transpose(A, 0, &cc);
-  cholmod_sparse* S = cholmod_l_add(A, At, nullptr, nullptr, 0, 0, &cc);  // pattern of A + A'
-  S->stype = 1;  // use the upper part as the symmetric matrix
-  const int ok = cholmod_l_metis(S, nullptr, 0, 0, Perm, &cc);
-  cholmod_l_free_sparse(&S, &cc);
-  cholmod_l_free_sparse(&At, &cc);
-  cholmod_l_free_sparse(&A, &cc);
-  cholmod_l_finish(&cc);
-  return ok ? 1 : 0;
-}
-
 std::string mmm(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   char b[80];
@@ -94,7 +75,7 @@ void measure(Csc& A, int ordering, const char* name, int repeats) {
   klu_l_common common;
   klu_l_defaults(&common);
   common.ordering = ordering == 2 ? 3 : ordering;
-  if (ordering == 2) common.user_order = &metis_order;
+  if (ordering == 2) common.user_order = &metis_klu_order;
   const auto ta = std::chrono::steady_clock::now();
   klu_l_symbolic* sym = klu_l_analyze(A.n, A.p.data(), A.i.data(), &common);
   const double analyse_ms = ms_since(ta);
