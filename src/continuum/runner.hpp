@@ -13,7 +13,9 @@
 // Two steady paths (numerics.steady_solver):
 //  - newton (default): CVODE warm-up (problem.newton_warmup()), then KINSOL on the problem's
 //    steady equations with the mass constraint; accepted only if it converges inside [0, 1],
-//    otherwise the time path continues from the warm-up.
+//    otherwise the time path continues from the warm-up. With numerics.t_steady = none there is
+//    no time integration: Newton starts from the initial state (the warm-up only if that fails)
+//    and t_steady is NaN (not computed).
 //  - time: CVODE until the criterion below.
 //
 // Steady-state criterion: the state is steady when max_i |dc_i/dt| / lambda < steady_tol, where
