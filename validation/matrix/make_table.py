@@ -106,7 +106,7 @@ def main():
                "mser_window_rev": "%.1f-%.1f" % tuple(ref["steady"]["window_revolutions"]),
                "IS_dem_noise_free": math.sqrt(max(0.0, IS ** 2 - nz["binomial_variance"])) if nz else float("nan"),
                "IS_random_mixing": s["IS_random_mixing"], "ISn_dem": st["IS_normalized"],
-               "theta_dem_deg": s["dynamic_angle"], "gdot_dem": s["layer_shear_rate"], "gdot_dem_se": s["layer_shear_rate_se"],
+               "theta_dem_deg": s["dynamic_angle"], "gdot_dem": s["layer_shear_rate"], "gdot_dem_se": s["layer_shear_rate_se"] if s["layer_shear_rate_se"] is not None else float("nan"),
                "delta_dem_m": s["layer_thickness"], "dem_cpu_s": ref["provenance"]["cpu_time_s"]}
         for ex in EXCHANGES + [None]:
             j = run_continuum(exe, pid, ex)
