@@ -19,7 +19,8 @@ void check_size_ratio(const Mixture& m, double fit_lo, double fit_hi, const std:
     out.push_back(model + ": size ratio d_small/d_large = " + format_number(r) + " < " +
                   format_number(kSpontaneousPercolationRatio) +
                   ": fines percolate spontaneously through the bed, the shear-driven model is meaningless");
-  else if (r < fit_lo || r > fit_hi)
+  // A ratio at a range end, e.g. from diameters a DEM summary printed to 10 digits, is inside.
+  else if (r < fit_lo * (1 - 1e-9) || r > fit_hi * (1 + 1e-9))
     out.push_back(model + ": size ratio " + format_number(r) + " outside the fitted range [" + format_number(fit_lo) +
                   ", " + format_number(fit_hi) + "]");
 }

@@ -93,6 +93,10 @@ TEST(ValidityWarnings, SpontaneousPercolationAndFittedSizeRange) {
     EXPECT_TRUE(b.closure->validity_warnings(s).empty()) << name;
     EXPECT_TRUE(any_contains(c.closure->validity_warnings(s), "outside the fitted range")) << name;
   }
+  // At the range's end up to rounding of the diameters (r = 0.75 + 1e-12): inside, no warning.
+  const Mixture at_end = mixture_of(sphere("l", 3e-3, 1300), sphere("s", 2.25e-3 * (1 + 1e-12), 1300));
+  ClosureUnderTest e("rheology-size", at_end);
+  EXPECT_FALSE(any_contains(e.closure->validity_warnings(state(0.5, 10, 78, 0.3)), "outside the fitted range"));
 }
 
 TEST(ValidityWarnings, InertiaOutsideFittedRange) {
