@@ -91,7 +91,9 @@ struct IncrementalSpring {
     const double cap = m.mu * std::abs(nf.fn);  // damping can make F_n slightly attractive
     if (nf.eta_t == 0.0) {
       const double f2 = dot(spring, spring);
-      if (f2 > cap * cap) spring *= f2 > 0.0 ? cap / std::sqrt(f2) : 0.0;
+      // Scaled by 1 when it sticks (exact), so there is no branch on the stick/slip pattern.
+      const double scale = f2 > cap * cap ? cap / std::sqrt(f2) : 1.0;
+      spring *= scale;
       return spring;
     }
     Vec3 f = spring - nf.eta_t * vt;

@@ -128,15 +128,6 @@ int Engine::add_wall(const Wall& w) {
 
 Vec3 Engine::separation(const Vec3& xi, const Vec3& xj) const { return min_image(domain_, xj - xi); }
 
-void Engine::wrap(Vec3& x) const {
-  for (int a = 0; a < 3; ++a) {
-    if (!domain_.periodic[a]) continue;
-    const double L = domain_.hi[a] - domain_.lo[a];
-    if (x[a] < domain_.lo[a]) x[a] += L;
-    else if (x[a] >= domain_.hi[a]) x[a] -= L;
-  }
-}
-
 std::vector<std::string> Engine::initialize() {
   std::vector<std::string> warnings;
   const std::size_t n = x_.size();
@@ -212,10 +203,11 @@ void Engine::rebuild_neighbours() {
   fresh.build(domain_, x_, r_, body, skin_ + rupture_max_);
   // Carry history over: both lists are sorted by (i, j), so a per-i merge finds surviving pairs.
   // The previous history buffer is reused (with headroom, so that a steady state does not allocate).
-  std::vector<ContactHistory>& nh = hist_spare_;
-  reserve_with_headroom(nh, fresh.size());
-  reserve_with_headroom(out_, fresh.size());
-  nh.assign(fresh.size(), ContactHistory{});
+  PairHistories& nh = hist_spare_;
+  if (nh.capacity() < fresh.size()) nh.reserve(fresh.size() + fresh.size() / 4);
+  reserve_with_headroom(pair_f_, fresh.size());
+  reserve_with_headroom(pair_c_, fresh.size());
+  nh.assign_zero(fresh.size());
   if (nl_.start.size() == n + 1) {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
@@ -223,37 +215,23 @@ void Engine::rebuild_neighbours() {
       const std::uint32_t oe = nl_.start[i + 1];
       for (std::uint32_t k = fresh.start[i]; k < fresh.start[i + 1]; ++k) {
         while (o < oe && nl_.pj[o] < fresh.pj[k]) ++o;
-        if (o < oe && nl_.pj[o] == fresh.pj[k]) nh[k] = hist_[o];
+        if (o < oe && nl_.pj[o] == fresh.pj[k]) nh.copy(k, hist_, o);
       }
     }
   }
   spare_ = std::move(nl_);
   nl_ = std::move(fresh);
   std::swap(hist_, nh);
-  out_.assign(nl_.size(), PairOut{});
+  pair_f_.assign(nl_.size(), Vec3{});
+  pair_c_.assign(nl_.size(), Vec3{});
   x_build_ = x_;
   ++rebuilds_;
   timers_.neighbour += seconds_since(t0);
 }
 
-bool Engine::needs_rebuild() const {
-  const double lim2 = 0.25 * skin_ * skin_;
-  const std::size_t n = x_.size();
-  auto moved = [&](std::size_t i) {
-    if (motion_[i] == static_cast<std::uint8_t>(Motion::Frozen)) return false;
-    const Vec3 d = min_image(domain_, x_[i] - x_build_[i]);
-    return dot(d, d) > lim2;
-  };
-  if (n < kParallelStream) {
-    for (std::size_t i = 0; i < n; ++i)
-      if (moved(i)) return true;
-    return false;
-  }
-  int flag = 0;
-#pragma omp parallel for schedule(static) reduction(| : flag)
-  for (std::size_t i = 0; i < n; ++i)
-    if (moved(i)) flag = 1;
-  return flag != 0;
+bool Engine::moved_beyond_skin(std::size_t i, double lim2) const {
+  const Vec3 d = min_image(domain_, x_[i] - x_build_[i]);
+  return dot(d, d) > lim2;
 }
 
 void Engine::compute_forces(double hist_dt) { kernel_->compute(*this, hist_dt); }
@@ -289,17 +267,31 @@ void Engine::update_prescribed() {
   }
 }
 
-void Engine::integrate_first_half() {
+// Kick and drift; the displacement test of the Verlet skin is done in the same pass over the
+// particles (frozen ones never move; prescribed ones are tested after they are moved).
+bool Engine::integrate_first_half() {
   const std::size_t n = x_.size();
   const double h = 0.5 * dt_;
-  for_each_index(n, kParallelStream, [&](std::size_t i) {
-    if (motion_[i] != static_cast<std::uint8_t>(Motion::Free)) return;
+  const double lim2 = 0.25 * skin_ * skin_;
+  auto drift = [&](std::size_t i) {
+    if (motion_[i] != static_cast<std::uint8_t>(Motion::Free)) return false;
     v_[i] += (h * inv_m_[i]) * f_[i];
     w_[i] += (h * inv_I_[i]) * t_[i];
     x_[i] += dt_ * v_[i];
     wrap(x_[i]);
-  });
+    return moved_beyond_skin(i, lim2);
+  };
+  int moved = 0;
+  if (n >= kParallelStream) {
+#pragma omp parallel for schedule(static) reduction(| : moved)
+    for (std::size_t i = 0; i < n; ++i) moved |= drift(i) ? 1 : 0;
+  } else {
+    for (std::size_t i = 0; i < n; ++i) moved |= drift(i) ? 1 : 0;
+  }
   update_prescribed();
+  for (const auto& members : group_members_)
+    for (int p : members) moved |= moved_beyond_skin(static_cast<std::size_t>(p), lim2) ? 1 : 0;
+  return moved != 0;
 }
 
 void Engine::integrate_second_half() {
@@ -321,9 +313,9 @@ void Engine::integrate_second_half() {
 void Engine::step() {
   if (!initialized_) throw std::logic_error("DEM: step() before initialize()");
   auto t0 = Clock::now();
-  integrate_first_half();
+  const bool rebuild = integrate_first_half();
   timers_.integrate += seconds_since(t0);
-  if (needs_rebuild()) rebuild_neighbours();
+  if (rebuild) rebuild_neighbours();
   compute_forces(dt_);
   t0 = Clock::now();
   integrate_second_half();
@@ -339,18 +331,24 @@ Vec3 Engine::wall_force(int wall) const {
   return s;
 }
 
-const ContactHistory* Engine::pair_history(int i, int j) const {
+long Engine::pair_slot(int i, int j) const {
   if (i > j) std::swap(i, j);
-  if (nl_.start.size() != x_.size() + 1) return nullptr;
+  if (nl_.start.size() != x_.size() + 1) return -1;
   const auto b = nl_.pj.begin() + nl_.start[i], e = nl_.pj.begin() + nl_.start[i + 1];
   const auto it = std::lower_bound(b, e, static_cast<std::uint32_t>(j));
-  return it != e && *it == static_cast<std::uint32_t>(j) ? &hist_[it - nl_.pj.begin()] : nullptr;
+  return it != e && *it == static_cast<std::uint32_t>(j) ? it - nl_.pj.begin() : -1;
+}
+
+std::optional<ContactHistory> Engine::pair_history(int i, int j) const {
+  const long k = pair_slot(i, j);
+  if (k < 0) return std::nullopt;
+  return hist_.get(static_cast<std::size_t>(k));
 }
 
 Vec3 Engine::pair_force(int i, int j) const {
-  const ContactHistory* h = pair_history(i, j);
-  if (!h) throw std::logic_error("DEM: pair_force of a pair that is not listed");
-  const Vec3 f = out_[h - hist_.data()].f;
+  const long k = pair_slot(i, j);
+  if (k < 0) throw std::logic_error("DEM: pair_force of a pair that is not listed");
+  const Vec3 f = pair_f_[static_cast<std::size_t>(k)];
   return i < j ? f : -f;
 }
 
@@ -371,7 +369,7 @@ double Engine::elastic_energy() const {
     const double alpha = r_[i] + r_[j] - norm(d);
     if (alpha <= 0.0) continue;
     const double R = r_[i] * r_[j] / (r_[i] + r_[j]);
-    e += normal_->stored_energy(pair_mat_[mat_[i] * nmat_ + mat_[j]], R, alpha, hist_[k].nh);
+    e += normal_->stored_energy(pair_mat_[mat_[i] * nmat_ + mat_[j]], R, alpha, hist_.nh[k]);
   }
   const std::size_t n = x_.size();
   for (std::size_t wi = 0; wi < walls_.size(); ++wi)
@@ -402,14 +400,14 @@ Vec3 Engine::momentum() const {
 std::size_t Engine::contact_count() const {
   std::size_t c = 0;
   for (std::size_t k = 0; k < nl_.size(); ++k)
-    if (hist_[k].flags & ContactHistory::kTouching) ++c;
+    if (hist_.flags[k] & ContactHistory::kTouching) ++c;
   return c;
 }
 
 std::vector<int> Engine::coordination() const {
   std::vector<int> z(x_.size(), 0);
   for (std::size_t k = 0; k < nl_.size(); ++k)
-    if (hist_[k].flags & ContactHistory::kTouching) {
+    if (hist_.flags[k] & ContactHistory::kTouching) {
       ++z[nl_.pi[k]];
       ++z[nl_.pj[k]];
     }
@@ -434,10 +432,10 @@ Engine::State Engine::save_state() const {
   }
   // Only pairs with history are needed; the list is rebuilt on restore.
   for (std::size_t k = 0; k < nl_.size(); ++k) {
-    if (!hist_[k].flags) continue;
+    if (!hist_.flags[k]) continue;
     s.pair_i.push_back(nl_.pi[k]);
     s.pair_j.push_back(nl_.pj[k]);
-    s.pair_hist.push_back(hist_[k]);
+    s.pair_hist.push_back(hist_.get(k));
   }
   s.wall_hist = wall_hist_;
   s.wall_force = wall_force_;
@@ -468,7 +466,8 @@ void Engine::restore_state(const State& s) {
   nl_.pi = s.pair_i;
   nl_.pj = s.pair_j;
   nl_.index_by_first(n);
-  hist_ = s.pair_hist;
+  hist_.assign_zero(s.pair_hist.size());
+  for (std::size_t k = 0; k < s.pair_hist.size(); ++k) hist_.set(k, s.pair_hist[k]);
   rebuild_neighbours();  // merges the saved history into a fresh list
 }
 

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,35 @@ struct ContactHistory {
   NormalHistory nh;
   std::uint32_t flags = 0;  // kTouching | kBridge
   static constexpr std::uint32_t kTouching = 1, kBridge = 2;
+};
+
+// The pair slots' contact history, split hot/cold (structure of arrays, aligned with the pair
+// list): the force pass reads one flag byte for a pair that does not touch, the tangential spring
+// only for one that does, and the normal-law history only if the law keeps one (Thornton).
+struct PairHistories {
+  std::vector<Vec3> ft;
+  std::vector<NormalHistory> nh;
+  std::vector<std::uint8_t> flags;
+  std::size_t size() const { return flags.size(); }
+  void clear() { ft.clear(); nh.clear(); flags.clear(); }
+  void reserve(std::size_t n) { ft.reserve(n); nh.reserve(n); flags.reserve(n); }
+  std::size_t capacity() const { return flags.capacity(); }
+  void assign_zero(std::size_t n) {
+    ft.assign(n, Vec3{});
+    nh.assign(n, NormalHistory{});
+    flags.assign(n, 0);
+  }
+  ContactHistory get(std::size_t k) const { return {ft[k], nh[k], flags[k]}; }
+  void set(std::size_t k, const ContactHistory& h) {
+    ft[k] = h.ft;
+    nh[k] = h.nh;
+    flags[k] = static_cast<std::uint8_t>(h.flags);
+  }
+  void copy(std::size_t to, const PairHistories& from, std::size_t k) {
+    ft[to] = from.ft[k];
+    nh[to] = from.nh[k];
+    flags[to] = from.flags[k];
+  }
 };
 
 struct EngineConfig {
@@ -127,8 +157,8 @@ class Engine {
   const std::vector<Material>& materials() const { return materials_; }
   Motion motion(int i) const { return static_cast<Motion>(motion_[i]); }
   Vec3 wall_force(int wall) const;        // total force the particles exert on a wall, N
-  // Contact history of a pair / a particle-wall contact (nullptr when the pair is not listed).
-  const ContactHistory* pair_history(int i, int j) const;
+  // Contact history of a pair (empty when the pair is not listed) / a particle-wall contact.
+  std::optional<ContactHistory> pair_history(int i, int j) const;
   // Contact force on i from j (i < j: the pair's first body) in the last force pass: zero when
   // they did not interact. Includes damping and bridges. Throws if the pair is not listed.
   Vec3 pair_force(int i, int j) const;
@@ -170,7 +200,7 @@ class Engine {
 
  private:
   void rebuild_neighbours();
-  bool needs_rebuild() const;
+  bool moved_beyond_skin(std::size_t i, double lim2) const;  // more than skin/2 since the build
   void compute_forces(double hist_dt);
   template <class NL, class TL>
   friend class PairKernel;  // the force pass, compiled per law (dem/pair_kernel.hpp)
@@ -180,10 +210,17 @@ class Engine {
     return s > 0.0 ? 1.0 / s : m_[i] * m_[j] / (m_[i] + m_[j]);
   }
   double wall_mass(std::size_t i) const { return m_[i]; }
-  void integrate_first_half();
+  bool integrate_first_half();  // true when a particle moved more than skin/2 since the build
   void integrate_second_half();
   void update_prescribed();
-  void wrap(Vec3& x) const;
+  void wrap(Vec3& x) const {
+    for (int a = 0; a < 3; ++a) {
+      if (!domain_.periodic[a]) continue;
+      const double L = domain_.hi[a] - domain_.lo[a];
+      if (x[a] < domain_.lo[a]) x[a] += L;
+      else if (x[a] >= domain_.hi[a]) x[a] -= L;
+    }
+  }
 
   Domain domain_;
   std::vector<Material> materials_;
@@ -210,15 +247,16 @@ class Engine {
   std::vector<ContactHistory> wall_hist_;  // [wall * N + i]
   std::vector<Vec3> wall_force_;           // per particle per wall, [wall * N + i] (on the particle)
 
+  long pair_slot(int i, int j) const;  // index of pair (min, max) in nl_, -1 if not listed
+
   NeighbourList nl_, spare_;  // spare_: the previous list, whose buffers the next build reuses
-  std::vector<ContactHistory> hist_;  // aligned with nl_.pairs
-  std::vector<ContactHistory> hist_spare_;  // the previous history's buffer, reused at the next rebuild
+  PairHistories hist_;        // aligned with nl_.pairs
+  PairHistories hist_spare_;  // the previous history's buffers, reused at the next rebuild
   std::vector<std::int32_t> body_;          // rebuild scratch: rigid-body id of each particle
-  struct PairOut {
-    Vec3 f;  // force on i (j gets -f), N
-    Vec3 c;  // n x F_t; torque on i is R_i c and on j is R_j c
-  };
-  std::vector<PairOut> out_;            // threaded path
+  // Last force pass per pair slot, zero for a pair that did not interact (a slot is only written
+  // when its pair interacts or stops interacting): force on i (j gets -f), N, and c = n x F_t
+  // (torque on i is R_i c and on j is R_j c; stored by the threaded path only).
+  std::vector<Vec3> pair_f_, pair_c_;
   std::vector<Vec3> acc_f_, acc_c_;     // serial path
 
   double dt_ = 0.0, time_ = 0.0, skin_ = 0.0;

@@ -95,11 +95,11 @@ ImpactResult run_impact(const ImpactSetup& s) {
 
   auto state = [&](double& alpha, double& delta, double& fn, Vec3& n) {
     const auto& x = eng.positions();
-    const ContactHistory* h;
+    std::optional<ContactHistory> h;
     if (s.wall_target) {
       n = {0, 0, -1};
       alpha = R - x[0].z;
-      h = &eng.wall_history(0, 0);
+      h = eng.wall_history(0, 0);
     } else {
       const Vec3 d = x[1] - x[0];
       n = d * (1.0 / norm(d));

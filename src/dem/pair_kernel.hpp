@@ -7,6 +7,7 @@
 // order), and every particle sums its terms in ascending partner order, so the bits do not
 // depend on the thread count.
 #pragma once
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -49,6 +50,49 @@ inline void rotate_into_plane(Vec3& ft, const Vec3& n) {
   else ft = {};
 }
 
+// Per-axis period of the box, hoisted out of the pair loop (the same arithmetic as min_image).
+struct Periods {
+  double L[3] = {0, 0, 0}, half[3] = {0, 0, 0};
+  bool p[3] = {false, false, false};
+  explicit Periods(const Domain& d) {
+    for (int a = 0; a < 3; ++a) {
+      p[a] = d.periodic[a];
+      L[a] = d.hi[a] - d.lo[a];
+      half[a] = 0.5 * L[a];
+    }
+  }
+  void apply(Vec3& s) const {
+    if (p[0]) { if (s.x > half[0]) s.x -= L[0]; else if (s.x < -half[0]) s.x += L[0]; }
+    if (p[1]) { if (s.y > half[1]) s.y -= L[1]; else if (s.y < -half[1]) s.y += L[1]; }
+    if (p[2]) { if (s.z > half[2]) s.z -= L[2]; else if (s.z < -half[2]) s.z += L[2]; }
+  }
+};
+
+// A normal law without per-contact history (Hertz, hertz_damped) declares
+// `static constexpr bool kNoHistory = true;`: a separating pair then leaves the (always zero)
+// normal history alone.
+template <class L>
+constexpr bool keeps_normal_history() {
+  if constexpr (requires { L::kNoHistory; }) return !L::kNoHistory;
+  else return true;
+}
+
+// Raw pointers of the engine's arrays for the pair loop, taken once per force pass.
+struct View {
+  Periods per;
+  const std::uint32_t *pi, *pj;
+  const Vec3 *x, *v, *w;
+  const double* r;
+  const std::uint16_t* mat;
+  const PairMaterial* pair_mat;
+  std::size_t nmat;
+  const LiquidBridgeLaw* bridge;
+  std::uint8_t* flags;
+  Vec3* ft;
+  NormalHistory* nh;
+  Vec3 *pf, *pc;
+};
+
 }  // namespace kernel_detail
 
 template <class NL, class TL>
@@ -67,6 +111,10 @@ class PairKernel final : public ForceKernel {
 #endif
     const int nw = static_cast<int>(e.walls_.size());
     const Vec3 g = e.cfg_.gravity;
+    const View view{Periods(e.domain_), e.nl_.pi.data(), e.nl_.pj.data(), e.x_.data(),
+                    e.v_.data(), e.w_.data(), e.r_.data(), e.mat_.data(), e.pair_mat_.data(),
+                    static_cast<std::size_t>(e.nmat_), e.bridge_.get(), e.hist_.flags.data(),
+                    e.hist_.ft.data(), e.hist_.nh.data(), e.pair_f_.data(), e.pair_c_.data()};
     // Walls, gravity and external forces on top of the summed pair terms F and c (= sum n x F_t).
     auto finish = [&](std::size_t i, Vec3 F, const Vec3& c) {
       Vec3 T = e.r_[i] * c;
@@ -87,47 +135,62 @@ class PairKernel final : public ForceKernel {
       // order, as the threaded reduction below, hence the same bits.
       e.acc_f_.assign(n, Vec3{});
       e.acc_c_.assign(n, Vec3{});
-      for (std::size_t k = 0; k < np; ++k) {
-        Engine::PairOut& o = e.out_[k];
-        if (!pair(e, k, hist_dt, o.f, o.c)) {
-          o = Engine::PairOut{};
-          continue;
+      Vec3* acc_f = e.acc_f_.data();
+      Vec3* acc_c = e.acc_c_.data();
+      const std::uint32_t* pi = e.nl_.pi.data();
+      const std::uint32_t* pj = e.nl_.pj.data();
+      if (!e.bridge_) {
+        dry_block<true>(view, e, 0, np, hist_dt, acc_f, acc_c);
+      } else {
+        for (std::size_t k = 0; k < np; ++k) {
+          Vec3 f, c;
+          if (!pair<false>(view, e, k, hist_dt, f, c)) continue;
+          const std::uint32_t i = pi[k], j = pj[k];
+          acc_f[i] += f;
+          acc_c[i] += c;
+          acc_f[j] -= f;
+          acc_c[j] += c;
         }
-        const std::uint32_t i = e.nl_.pi[k], j = e.nl_.pj[k];
-        e.acc_f_[i] += o.f;
-        e.acc_c_[i] += o.c;
-        e.acc_f_[j] -= o.f;
-        e.acc_c_[j] += o.c;
       }
       e.timers_.pair_forces += seconds_since(t0);
       t0 = Clock::now();
-      for (std::size_t i = 0; i < n; ++i) finish(i, e.acc_f_[i], e.acc_c_[i]);
+      for (std::size_t i = 0; i < n; ++i) finish(i, acc_f[i], acc_c[i]);
     } else {
       // One parallel region: pair terms into per-pair slots, a barrier, then each particle sums
       // its slots in a fixed order (pairs where it is second, ascending partner, then first).
+      // A slot of a pair that does not interact holds zeros, so every slot can be summed.
 #pragma omp parallel num_threads(nthreads)
       {
+        if (!e.bridge_) {
+          const std::size_t nb = (np + kBlock - 1) / kBlock;
 #pragma omp for schedule(static)
-        for (std::size_t k = 0; k < np; ++k) {
-          Engine::PairOut& o = e.out_[k];
-          if (!pair(e, k, hist_dt, o.f, o.c)) o = Engine::PairOut{};
+          for (std::size_t b = 0; b < nb; ++b)
+            dry_block<false>(view, e, b * kBlock, std::min(np, (b + 1) * kBlock), hist_dt, nullptr, nullptr);
+        } else {
+#pragma omp for schedule(static)
+          for (std::size_t k = 0; k < np; ++k) {
+            Vec3 f, c;
+            pair<true>(view, e, k, hist_dt, f, c);
+          }
         }
 #pragma omp master
         {
           e.timers_.pair_forces += seconds_since(t0);
           t0 = Clock::now();
         }
+        const Vec3* pf = e.pair_f_.data();
+        const Vec3* pc = e.pair_c_.data();
 #pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i) {
           Vec3 F, c;
           for (std::uint32_t q = e.nl_.jstart[i]; q < e.nl_.jstart[i + 1]; ++q) {
-            const Engine::PairOut& o = e.out_[e.nl_.jpairs[q]];
-            F -= o.f;
-            c += o.c;
+            const std::uint32_t k = e.nl_.jpairs[q];
+            F -= pf[k];
+            c += pc[k];
           }
           for (std::uint32_t k = e.nl_.start[i]; k < e.nl_.start[i + 1]; ++k) {
-            F += e.out_[k].f;
-            c += e.out_[k].c;
+            F += pf[k];
+            c += pc[k];
           }
           finish(i, F, c);
         }
@@ -147,60 +210,158 @@ class PairKernel final : public ForceKernel {
   // from the law (updating its history), incremental tangential force in the rotated contact
   // plane, and the reset of the history when the bodies separate. Returns F (on the first body)
   // and its tangential part Ft; both are left untouched when alpha <= 0.
+  template <class Flags>
   void dry_contact(const PairMaterial& pm, bool bridge_law, const NormalInput& in, const Vec3& n,
-                   const Vec3& vt, double hist_dt, ContactHistory& h, Vec3& F, Vec3& Ft) const {
+                   const Vec3& vt, double hist_dt, Vec3& hft, NormalHistory& hnh, Flags& flags,
+                   Vec3& F, Vec3& Ft) const {
     if (in.alpha > 0.0) {
-      h.flags |= ContactHistory::kTouching;
-      if (bridge_law && pm.wet) h.flags |= ContactHistory::kBridge;
-      const NormalForce nf = normal_.force(pm, in, h.nh);
-      Vec3 spring = h.ft;
+      flags |= ContactHistory::kTouching;
+      if (bridge_law && pm.wet) flags |= ContactHistory::kBridge;
+      const NormalForce nf = normal_.force(pm, in, hnh);
+      Vec3 spring = hft;
       kernel_detail::rotate_into_plane(spring, n);
       const Vec3 ft = tangential_.update(pm, nf, vt, hist_dt, spring);
-      h.ft = spring;
+      hft = spring;
       F = ft - nf.fn * n;
       Ft = ft;
-    } else if (h.flags & ContactHistory::kTouching) {
-      h.ft = {};
-      h.nh = {};
-      h.flags &= ~ContactHistory::kTouching;
+    } else if (flags & ContactHistory::kTouching) {
+      hft = {};
+      hnh = {};
+      flags &= ~ContactHistory::kTouching;
+    }
+  }
+
+  static constexpr std::size_t kBlock = 256;
+
+  // A pair that stopped interacting: forget its history, clear its slot.
+  static void clear_slot(const kernel_detail::View& v, std::size_t k) {
+    v.ft[k] = {};
+    if constexpr (kernel_detail::keeps_normal_history<NL>()) v.nh[k] = {};
+    v.pf[k] = {};
+    v.pc[k] = {};
+    v.flags[k] = 0;
+  }
+
+  // Pairs [k0, k1) of a dry system (no bridge law), in blocks of kBlock and three passes per
+  // block: (1) the distance test, listing the touching pairs without a branch (and clearing the
+  // slots of pairs that stopped touching), (2) distance, normal, overlap and R* of the listed
+  // pairs, (3) their forces. Iterations of (1) and (2) are short and independent, so the sqrt and
+  // division latencies of consecutive pairs overlap instead of chaining through one long
+  // iteration. Every pair does the arithmetic of pair(), in the same order, so the bits are the
+  // same. kSerial: accumulate into acc_f/acc_c in pair order (pf written, pc not); otherwise
+  // write pf and pc.
+  template <bool kSerial>
+  void dry_block(const kernel_detail::View& v, const Engine& e, std::size_t k0, std::size_t k1,
+                 double hist_dt, Vec3* acc_f, Vec3* acc_c) const {
+    // Plain arrays (Vec3's member initialisers would zero the block at every call).
+    std::uint32_t idx[kBlock];
+    double dx[kBlock], dy[kBlock], dz[kBlock];  // x_j - x_i in pass 1, the unit normal after pass 2
+    double d2[kBlock], rsum[kBlock], alp[kBlock], reff[kBlock];
+    for (std::size_t b0 = k0; b0 < k1; b0 += kBlock) {
+      const std::size_t b1 = std::min(k1, b0 + kBlock);
+      std::size_t m = 0;
+      for (std::size_t k = b0; k < b1; ++k) {
+        const std::uint32_t i = v.pi[k], j = v.pj[k];
+        Vec3 d = v.x[j] - v.x[i];
+        v.per.apply(d);
+        const double dist2 = dot(d, d);
+        const double rs = v.r[i] + v.r[j];
+        const bool touch = dist2 < rs * rs;
+        idx[m] = static_cast<std::uint32_t>(k);
+        dx[m] = d.x;
+        dy[m] = d.y;
+        dz[m] = d.z;
+        d2[m] = dist2;
+        rsum[m] = rs;
+        m += touch;
+        // One branch, almost never taken (a pair that just separated); testing `touch` alone
+        // would branch on the touching pattern of the list, which is close to random.
+        if ((v.flags[k] != 0) & !touch) clear_slot(v, k);
+      }
+      for (std::size_t q = 0; q < m; ++q) {
+        const std::uint32_t k = idx[q];
+        const double ri = v.r[v.pi[k]], rj = v.r[v.pj[k]];
+        const double dist = std::sqrt(d2[q]);
+        const double inv = 1.0 / dist;
+        dx[q] *= inv;
+        dy[q] *= inv;
+        dz[q] *= inv;
+        alp[q] = rsum[q] - dist;
+        reff[q] = ri * rj / rsum[q];
+      }
+      for (std::size_t q = 0; q < m; ++q) {
+        const std::uint32_t k = idx[q];
+        const std::uint32_t i = v.pi[k], j = v.pj[k];
+        const double ri = v.r[i], rj = v.r[j];
+        const Vec3 n{dx[q], dy[q], dz[q]};
+        const PairMaterial& pm = v.pair_mat[v.mat[i] * v.nmat + v.mat[j]];
+        const Vec3 vrel = v.v[i] - v.v[j] + cross(ri * v.w[i] + rj * v.w[j], n);
+        const double vn = dot(vrel, n);
+        const Vec3 vt = vrel - vn * n;
+        std::uint8_t flags = v.flags[k];
+        Vec3 F, Ft;
+        dry_contact(pm, false, {reff[q], alp[q], vn, e.reduced_mass(i, j)}, n, vt, hist_dt, v.ft[k],
+                    v.nh[k], flags, F, Ft);
+        const Vec3 c = cross(n, Ft);
+        v.pf[k] = F;
+        v.flags[k] = flags;
+        if constexpr (kSerial) {
+          acc_f[i] += F;
+          acc_c[i] += c;
+          acc_f[j] -= F;
+          acc_c[j] += c;
+        } else {
+          v.pc[k] = c;
+        }
+      }
     }
   }
 
   // Force on i (j gets -F) and c = n x F_t of pair k; false when the pair does not interact.
-  bool pair(Engine& e, std::size_t k, double hist_dt, Vec3& F, Vec3& c) const {
-    const std::uint32_t i = e.nl_.pi[k], j = e.nl_.pj[k];
-    ContactHistory& h = e.hist_[k];
-    const Vec3 d = min_image(e.domain_, e.x_[j] - e.x_[i]);
+  // The slot's stored force (and, with kStoreC, c) is written when the pair interacts and zeroed
+  // when it stops, so a slot of a pair that does not interact always holds zeros.
+  template <bool kStoreC>
+  bool pair(const kernel_detail::View& v, const Engine& e, std::size_t k, double hist_dt, Vec3& F,
+            Vec3& c) const {
+    const std::uint32_t i = v.pi[k], j = v.pj[k];
+    std::uint8_t flags = v.flags[k];  // a local copy: a store through uint8_t* may alias anything
+    Vec3 d = v.x[j] - v.x[i];
+    v.per.apply(d);
     const double dist2 = dot(d, d);
-    const double rs = e.r_[i] + e.r_[j];
-    const bool bridged = e.bridge_ && (h.flags & ContactHistory::kBridge);
+    const double ri = v.r[i], rj = v.r[j];
+    const double rs = ri + rj;
+    const bool bridged = v.bridge && (flags & ContactHistory::kBridge);
     if (dist2 >= rs * rs && !bridged) {
-      if (h.flags) h = ContactHistory{};
+      if (flags) clear_slot(v, k);
       return false;
     }
-    const PairMaterial& pm = e.pair_mat_[e.mat_[i] * e.nmat_ + e.mat_[j]];
+    const PairMaterial& pm = v.pair_mat[v.mat[i] * v.nmat + v.mat[j]];
     const double dist = std::sqrt(dist2);
     const Vec3 n = d * (1.0 / dist);
     const double alpha = rs - dist;
-    const double R_eff = e.r_[i] * e.r_[j] / rs;
-    const Vec3 vrel = e.v_[i] - e.v_[j] + cross(e.r_[i] * e.w_[i] + e.r_[j] * e.w_[j], n);
+    const double R_eff = ri * rj / rs;
+    const Vec3 vrel = v.v[i] - v.v[j] + cross(ri * v.w[i] + rj * v.w[j], n);
     const double vn = dot(vrel, n);
     const Vec3 vt = vrel - vn * n;
     Vec3 Ft;
     F = {};
-    dry_contact(pm, e.bridge_ != nullptr, {R_eff, alpha, vn, e.reduced_mass(i, j)}, n, vt, hist_dt, h, F, Ft);
-    if (e.bridge_ && (h.flags & ContactHistory::kBridge)) {
+    dry_contact(pm, v.bridge != nullptr, {R_eff, alpha, vn, e.reduced_mass(i, j)}, n, vt, hist_dt,
+                v.ft[k], v.nh[k], flags, F, Ft);
+    if (v.bridge && (flags & ContactHistory::kBridge)) {
       const double S = -alpha;
       const double R_cap = 2.0 * R_eff;
-      if (S > e.bridge_->rupture_distance(R_cap, false)) {
-        h.flags &= ~ContactHistory::kBridge;
+      if (S > v.bridge->rupture_distance(R_cap, false)) {
+        flags &= ~ContactHistory::kBridge;
       } else {
-        const BridgeForce bf = e.bridge_->force({R_cap, R_eff, S, vn, vt, false});
+        const BridgeForce bf = v.bridge->force({R_cap, R_eff, S, vn, vt, false});
         F += bf.fn * n + bf.ft;
         Ft += bf.ft;
       }
     }
     c = cross(n, Ft);
+    v.pf[k] = F;
+    if constexpr (kStoreC) v.pc[k] = c;
+    v.flags[k] = flags;
     return true;
   }
 
@@ -237,7 +398,8 @@ class PairKernel final : public ForceKernel {
     const Vec3 vt = vrel - vn * n;
     const double alpha = -gap;
     Vec3 Ft;
-    dry_contact(pm, e.bridge_ != nullptr, {e.r_[i], alpha, vn, e.wall_mass(i)}, n, vt, hist_dt, h, F, Ft);
+    dry_contact(pm, e.bridge_ != nullptr, {e.r_[i], alpha, vn, e.wall_mass(i)}, n, vt, hist_dt,
+                h.ft, h.nh, h.flags, F, Ft);
     if (e.bridge_ && (h.flags & ContactHistory::kBridge)) {
       if (gap > e.bridge_->rupture_distance(e.r_[i], true)) {
         h.flags &= ~ContactHistory::kBridge;

@@ -12,6 +12,7 @@ namespace {
 
 class HertzLaw final : public InlinedNormalLaw<HertzLaw> {
  public:
+  static constexpr bool kNoHistory = true;  // NormalHistory unused
   NormalForce force(const PairMaterial& m, const NormalInput& in, NormalHistory&) const final {
     NormalForce out;
     out.a = std::sqrt(in.R * in.alpha);

@@ -78,6 +78,7 @@ namespace {
 
 class HertzDampedLaw final : public InlinedNormalLaw<HertzDampedLaw> {
  public:
+  static constexpr bool kNoHistory = true;  // NormalHistory unused
   HertzDampedLaw(double A, double xt) : A_(A), xt_(xt) {}
   NormalForce force(const PairMaterial& m, const NormalInput& in, NormalHistory&) const final {
     NormalForce out;

@@ -240,7 +240,7 @@ SlabStress slab_stress(const Engine& e, const ContactGraph& g, const std::vector
       const double lo = std::min(x[i].y, x[j].y), hi = std::max(x[i].y, x[j].y);
       const double w = std::min(hi, b) - std::max(lo, a);
       if (!(w > 0)) continue;
-      const ContactHistory* h = e.pair_history(static_cast<int>(i), static_cast<int>(j));
+      const auto h = e.pair_history(static_cast<int>(i), static_cast<int>(j));
       if (!h) continue;
       if (!(h->flags & ContactHistory::kTouching)) continue;
       const Vec3 f_on_i = e.pair_force(static_cast<int>(i), static_cast<int>(j));  // i < j
