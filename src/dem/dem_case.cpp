@@ -35,6 +35,9 @@ Schema dem_schema(const std::string& scene, const std::string& bridge_law, const
   s.add(real_key("dem.skin", "m", 0.0, 0.0, 1.0,
                  "Verlet skin: pairs closer than r_i + r_j + skin are listed; the list is rebuilt when a particle "
                  "has moved skin/2 (0: 0.2 r_min)"));
+  s.add(string_key("dem.thread_policy", std::string("adaptive"), {"adaptive", "fixed"},
+                   "adaptive: up to the OpenMP thread count, but one thread while the machine has no idle core "
+                   "(load average, checked every second; results do not depend on it); fixed: always that count"));
   if (BridgeLawRegistry::instance().contains(bridge_law))
     s.add_params("bridge", BridgeLawRegistry::instance().get(bridge_law).params);
   if (NormalLawRegistry::instance().contains(normal_law) && !NormalLawRegistry::instance().get(normal_law).params.empty()) {
@@ -80,6 +83,7 @@ EngineConfig engine_config_from(const Case& c) {
   EngineConfig cfg;
   cfg.dt = c.real("dem.dt");
   cfg.skin = c.real("dem.skin");
+  cfg.adapt_threads = c.str("dem.thread_policy") == "adaptive";
   cfg.normal_law = c.str("dem.normal_law");
   cfg.tangential_law = c.str("dem.tangential_law");
   cfg.bridge_law = c.str("dem.bridge_law") == "none" ? "" : c.str("dem.bridge_law");

@@ -8,6 +8,10 @@
 #include "core/error.hpp"
 #include "dem/pair_kernel.hpp"
 
+#include <sched.h>
+
+#include <fstream>
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -45,6 +49,33 @@ std::string fmt(double v) {
 }
 
 }  // namespace
+
+int usable_threads(int requested, int own) {
+  if (requested <= 1) return 1;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  const int cores = sched_getaffinity(0, sizeof(set), &set) == 0 ? CPU_COUNT(&set) : requested;
+  double load = 0.0;
+  std::ifstream f("/proc/loadavg");
+  if (!(f >> load)) return std::min(requested, cores);  // no load figure: trust the request
+  const double idle = cores - std::max(0.0, load - own);
+  return std::clamp(static_cast<int>(std::floor(idle + 0.5)), 1, std::min(requested, cores));
+}
+
+void Engine::choose_threads() {
+  int requested = 1;
+#ifdef _OPENMP
+  requested = omp_get_max_threads();
+#endif
+  if (!cfg_.adapt_threads) {
+    threads_ = requested;
+    return;
+  }
+  const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  if (threads_checked_ >= 0.0 && now - threads_checked_ < 1.0) return;
+  threads_checked_ = now;
+  threads_ = usable_threads(requested, threads_);
+}
 
 TimeStep estimate_time_step(const Material& m, double r_min, double v_char) {
   TimeStep ts;
@@ -199,8 +230,9 @@ void Engine::rebuild_neighbours() {
     const auto m = static_cast<Motion>(motion_[i]);
     body[i] = m == Motion::Free ? -1 : (m == Motion::Frozen ? -2 : group_[i]);
   }
+  choose_threads();
   NeighbourList fresh = std::move(spare_);  // reuses the cached cell stencil and the buffers
-  fresh.build(domain_, x_, r_, body, skin_ + rupture_max_);
+  fresh.build(domain_, x_, r_, body, skin_ + rupture_max_, threads_);
   // Carry history over: both lists are sorted by (i, j), so a per-i merge finds surviving pairs.
   // The previous history buffer is reused (with headroom, so that a steady state does not allocate).
   PairHistories& nh = hist_spare_;
@@ -209,7 +241,7 @@ void Engine::rebuild_neighbours() {
   reserve_with_headroom(pair_c_, fresh.size());
   nh.assign_zero(fresh.size());
   if (nl_.start.size() == n + 1) {
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n >= kParallelMin && threads_ > 1)
     for (std::size_t i = 0; i < n; ++i) {
       std::uint32_t o = nl_.start[i];
       const std::uint32_t oe = nl_.start[i + 1];
@@ -283,7 +315,7 @@ bool Engine::integrate_first_half() {
   };
   int moved = 0;
   if (n >= kParallelStream) {
-#pragma omp parallel for schedule(static) reduction(| : moved)
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(| : moved)
     for (std::size_t i = 0; i < n; ++i) moved |= drift(i) ? 1 : 0;
   } else {
     for (std::size_t i = 0; i < n; ++i) moved |= drift(i) ? 1 : 0;

@@ -99,7 +99,16 @@ struct EngineConfig {
   std::string bridge_law;             // empty: dry
   ParamValues normal_params, tangential_params, bridge_params;
   double v_char = 1.0;                // characteristic impact speed for the Hertz time, m/s
+  // Use one thread while the machine has no idle core (usable_threads); results are the same bits
+  // for any thread count, so this only changes the speed.
+  bool adapt_threads = false;
 };
+
+// Threads worth using, at most `requested`: the cores this process may run on
+// (sched_getaffinity) minus the runnable tasks of others (1-min load average less `own`, the
+// threads this process has been running), at least 1. With no idle core an OpenMP barrier waits
+// for a thread the kernel has descheduled, and two threads run slower than one.
+int usable_threads(int requested, int own);
 
 // Time-step estimate (documented in the notes): dt = min(0.2 t_Rayleigh, t_Hertz / 50).
 //   t_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766)   (Rayleigh-wave transit of the smallest sphere)
@@ -180,6 +189,7 @@ class Engine {
   std::vector<int> coordination() const;
   std::size_t pair_list_size() const { return nl_.size(); }
   long rebuild_count() const { return rebuilds_; }
+  int threads() const { return threads_; }  // threads the last force pass used
 
   struct Timers {
     double neighbour = 0, pair_forces = 0, reduce = 0, integrate = 0;
@@ -248,6 +258,7 @@ class Engine {
   std::vector<Vec3> wall_force_;           // per particle per wall, [wall * N + i] (on the particle)
 
   long pair_slot(int i, int j) const;  // index of pair (min, max) in nl_, -1 if not listed
+  void choose_threads();               // threads_ from the policy (at most once a second)
 
   NeighbourList nl_, spare_;  // spare_: the previous list, whose buffers the next build reuses
   PairHistories hist_;        // aligned with nl_.pairs
@@ -259,6 +270,8 @@ class Engine {
   std::vector<Vec3> pair_f_, pair_c_;
   std::vector<Vec3> acc_f_, acc_c_;     // serial path
 
+  int threads_ = 1;             // threads of the force pass and the neighbour build
+  double threads_checked_ = -1.0;  // steady-clock time of the last choose_threads, s
   double dt_ = 0.0, time_ = 0.0, skin_ = 0.0;
   long step_ = 0, rebuilds_ = 0;
   bool initialized_ = false;

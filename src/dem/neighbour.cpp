@@ -29,7 +29,7 @@ void NeighbourList::index_by_second(std::size_t n) {
 
 void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
                           const std::vector<double>& r, const std::vector<std::int32_t>& body,
-                          double reach) {
+                          double reach, int threads) {
   const std::size_t n = x.size();
   double rmax = 0.0;
   for (double ri : r) rmax = std::max(rmax, ri);
@@ -108,10 +108,7 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
   const auto& nb_start = nb_start_;
   const auto& nb_cells = nb_cells_;
 
-  int nthreads = 1;
-#ifdef _OPENMP
-  if (n >= kParallelMin) nthreads = omp_get_max_threads();
-#endif
+  const int nthreads = n >= kParallelMin ? std::max(1, threads) : 1;
   if (static_cast<int>(tpi_.size()) < nthreads) {
     tpi_.resize(nthreads);
     tpj_.resize(nthreads);

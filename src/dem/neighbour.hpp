@@ -44,7 +44,7 @@ struct NeighbourList {
   // `body[i]` = -1 for a free particle; particles sharing another value (all frozen ones, or one
   // prescribed group) never move relative to each other, so their pairs are left out.
   void build(const Domain& dom, const std::vector<Vec3>& x, const std::vector<double>& r,
-             const std::vector<std::int32_t>& body, double reach);
+             const std::vector<std::int32_t>& body, double reach, int threads = 1);
   void index_by_first(std::size_t n);   // fills start from pi
   void index_by_second(std::size_t n);  // fills jstart/jpairs from pj
 

@@ -105,10 +105,7 @@ class PairKernel final : public ForceKernel {
     auto t0 = Clock::now();
     const std::size_t np = e.nl_.size();
     const std::size_t n = e.x_.size();
-    int nthreads = 1;
-#ifdef _OPENMP
-    if (np >= kParallelMin) nthreads = omp_get_max_threads();
-#endif
+    const int nthreads = np >= kParallelMin ? e.threads_ : 1;
     const int nw = static_cast<int>(e.walls_.size());
     const Vec3 g = e.cfg_.gravity;
     const View view{Periods(e.domain_), e.nl_.pi.data(), e.nl_.pj.data(), e.x_.data(),
