@@ -96,11 +96,13 @@ TEST(CaseSchema, EveryKeyOfEveryGeometryAndModelIsDocumented) {
   int keys = 0;
   for (const auto& g : GeometryRegistry::instance().names())
     for (const auto& m : ClosureRegistry::instance().names())
-      for (const auto& d : DiffusionRegistry::instance().names())
-        for (const auto& k : continuum_schema(g, m, d).keys()) {
+      for (const auto& d : DiffusionRegistry::instance().names()) {
+        const Schema schema = continuum_schema(g, m, d);  // keys() refers into it (ASan: use after scope)
+        for (const auto& k : schema.keys()) {
           ++keys;
           EXPECT_FALSE(k.doc.empty()) << k.path;
           if (k.type == KeyType::Real) EXPECT_FALSE(k.unit.empty()) << k.path << " has no unit";
         }
+      }
   EXPECT_GT(keys, 0);
 }
