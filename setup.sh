@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs segflow's Debian dependencies (when missing), configures and builds Release in ./build.
-# Usage: ./setup.sh            (as root on Debian 12; uses sudo when not root)
+# Usage: ./setup.sh                (as root on Debian 12; uses sudo when not root)
+#        ./setup.sh --validation   also the tools the validation/ scripts use (h5dump, matplotlib)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -13,6 +14,10 @@ packages=(
   libopenmpi-dev openmpi-bin lammps
   clang libclang-rt-dev  # .ci/fuzz: libFuzzer (the sanitizer build uses g++)
 )
+
+if [ "${1:-}" = "--validation" ]; then
+  packages+=(hdf5-tools python3-numpy python3-matplotlib)  # validation/matrix, validation/baffle scripts
+fi
 
 missing=()
 for p in "${packages[@]}"; do
