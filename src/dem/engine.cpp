@@ -8,10 +8,6 @@
 #include "core/error.hpp"
 #include "dem/pair_kernel.hpp"
 
-#include <sched.h>
-
-#include <fstream>
-
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -21,18 +17,6 @@ namespace {
 
 using kernel_detail::Clock;
 using kernel_detail::seconds_since;
-
-// Runs body(i) for i < n, threaded only when n >= min_n: a skipped `omp parallel ... if(0)`
-// still enters the OpenMP runtime, which costs more than a short loop.
-template <class Body>
-void for_each_index(std::size_t n, std::size_t min_n, const Body& body) {
-  if (n >= min_n) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) body(i);
-  } else {
-    for (std::size_t i = 0; i < n; ++i) body(i);
-  }
-}
 
 // Grows capacity to 1.25 n when n no longer fits: pair counts fluctuate around a steady value, and
 // an exact fit would reallocate at every new maximum.
@@ -50,18 +34,6 @@ std::string fmt(double v) {
 
 }  // namespace
 
-int usable_threads(int requested, int own) {
-  if (requested <= 1) return 1;
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  const int cores = sched_getaffinity(0, sizeof(set), &set) == 0 ? CPU_COUNT(&set) : requested;
-  double load = 0.0;
-  std::ifstream f("/proc/loadavg");
-  if (!(f >> load)) return std::min(requested, cores);  // no load figure: trust the request
-  const double idle = cores - std::max(0.0, load - own);
-  return std::clamp(static_cast<int>(std::floor(idle + 0.5)), 1, std::min(requested, cores));
-}
-
 void Engine::choose_threads() {
   int requested = 1;
 #ifdef _OPENMP
@@ -74,7 +46,7 @@ void Engine::choose_threads() {
   const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
   if (threads_checked_ >= 0.0 && now - threads_checked_ < 1.0) return;
   threads_checked_ = now;
-  threads_ = usable_threads(requested, threads_);
+  threads_ = budget_.usable(requested);
 }
 
 TimeStep estimate_time_step(const Material& m, double r_min, double v_char) {
@@ -216,7 +188,7 @@ std::vector<std::string> Engine::initialize() {
   nl_ = {};
   hist_.clear();
   rebuild_neighbours();
-  compute_forces(0.0);  // no history increment: no step has been taken
+  compute_forces(0.0, 0.0);  // no history increment, no kick: no step has been taken
   initialized_ = true;
   return warnings;
 }
@@ -266,7 +238,7 @@ bool Engine::moved_beyond_skin(std::size_t i, double lim2) const {
   return dot(d, d) > lim2;
 }
 
-void Engine::compute_forces(double hist_dt) { kernel_->compute(*this, hist_dt); }
+void Engine::compute_forces(double hist_dt, double kick_h) { kernel_->compute(*this, hist_dt, kick_h); }
 
 void Engine::update_prescribed() {
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
@@ -326,14 +298,10 @@ bool Engine::integrate_first_half() {
   return moved != 0;
 }
 
-void Engine::integrate_second_half() {
-  const std::size_t n = x_.size();
+// The closing half kick of free particles is done by the force pass (compute_forces); the
+// driven bodies follow here, because they need the summed force on all their members.
+void Engine::integrate_driven_bodies() {
   const double h = 0.5 * dt_;
-  for_each_index(n, kParallelStream, [&](std::size_t i) {
-    if (motion_[i] != static_cast<std::uint8_t>(Motion::Free)) return;
-    v_[i] += (h * inv_m_[i]) * f_[i];
-    w_[i] += (h * inv_I_[i]) * t_[i];
-  });
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
     MotionGroup& G = groups_[gi];
     if (!G.driven) continue;
@@ -348,9 +316,9 @@ void Engine::step() {
   const bool rebuild = integrate_first_half();
   timers_.integrate += seconds_since(t0);
   if (rebuild) rebuild_neighbours();
-  compute_forces(dt_);
+  compute_forces(dt_, 0.5 * dt_);
   t0 = Clock::now();
-  integrate_second_half();
+  integrate_driven_bodies();
   timers_.integrate += seconds_since(t0);
   time_ += dt_;
   ++step_;

@@ -16,6 +16,7 @@
 #include "core/params.hpp"
 #include "dem/contact_law.hpp"
 #include "dem/neighbour.hpp"
+#include "dem/thread_budget.hpp"
 #include "dem/vec3.hpp"
 
 namespace segflow::dem {
@@ -99,16 +100,11 @@ struct EngineConfig {
   std::string bridge_law;             // empty: dry
   ParamValues normal_params, tangential_params, bridge_params;
   double v_char = 1.0;                // characteristic impact speed for the Hertz time, m/s
-  // Use one thread while the machine has no idle core (usable_threads); results are the same bits
+  // Use one thread while the machine has no idle core (ThreadBudget); results are the same bits
   // for any thread count, so this only changes the speed.
   bool adapt_threads = false;
 };
 
-// Threads worth using, at most `requested`: the cores this process may run on
-// (sched_getaffinity) minus the runnable tasks of others (1-min load average less `own`, the
-// threads this process has been running), at least 1. With no idle core an OpenMP barrier waits
-// for a thread the kernel has descheduled, and two threads run slower than one.
-int usable_threads(int requested, int own);
 
 // Time-step estimate (documented in the notes): dt = min(0.2 t_Rayleigh, t_Hertz / 50).
 //   t_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766)   (Rayleigh-wave transit of the smallest sphere)
@@ -193,6 +189,7 @@ class Engine {
 
   struct Timers {
     double neighbour = 0, pair_forces = 0, reduce = 0, integrate = 0;
+    double force_passes = 0, force_pass_threads = 0;  // mean threads = ratio
   };
   const Timers& timers() const { return timers_; }
   void reset_timers() { timers_ = {}; }
@@ -211,7 +208,7 @@ class Engine {
  private:
   void rebuild_neighbours();
   bool moved_beyond_skin(std::size_t i, double lim2) const;  // more than skin/2 since the build
-  void compute_forces(double hist_dt);
+  void compute_forces(double hist_dt, double kick_h);
   template <class NL, class TL>
   friend class PairKernel;  // the force pass, compiled per law (dem/pair_kernel.hpp)
   // Reduced mass of a pair; a body that contact forces do not move counts as infinitely heavy.
@@ -221,7 +218,7 @@ class Engine {
   }
   double wall_mass(std::size_t i) const { return m_[i]; }
   bool integrate_first_half();  // true when a particle moved more than skin/2 since the build
-  void integrate_second_half();
+  void integrate_driven_bodies();
   void update_prescribed();
   void wrap(Vec3& x) const {
     for (int a = 0; a < 3; ++a) {
@@ -272,6 +269,7 @@ class Engine {
 
   int threads_ = 1;             // threads of the force pass and the neighbour build
   double threads_checked_ = -1.0;  // steady-clock time of the last choose_threads, s
+  ThreadBudget budget_;
   double dt_ = 0.0, time_ = 0.0, skin_ = 0.0;
   long step_ = 0, rebuilds_ = 0;
   bool initialized_ = false;

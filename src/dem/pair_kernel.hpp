@@ -26,7 +26,10 @@ class ForceKernel {
   virtual ~ForceKernel() = default;
   // Forces and torques on every particle at the current state; hist_dt = 0 leaves the
   // tangential springs where they are (the pass at t = 0).
-  virtual void compute(Engine& e, double hist_dt) const = 0;
+  // Forces and torques of the current positions. kick_h > 0 also applies the closing half kick
+  // v += kick_h F/m, w += kick_h T/I to each free particle as soon as its sum is complete: the
+  // thread that summed a particle integrates it, with no second pass over the particles.
+  virtual void compute(Engine& e, double hist_dt, double kick_h) const = 0;
 };
 
 namespace kernel_detail {
@@ -100,12 +103,14 @@ class PairKernel final : public ForceKernel {
  public:
   PairKernel(const NL& normal, const TL& tangential) : normal_(normal), tangential_(tangential) {}
 
-  void compute(Engine& e, double hist_dt) const override {
+  void compute(Engine& e, double hist_dt, double kick_h) const override {
     using namespace kernel_detail;
     auto t0 = Clock::now();
     const std::size_t np = e.nl_.size();
     const std::size_t n = e.x_.size();
     const int nthreads = np >= kParallelMin ? e.threads_ : 1;
+    e.timers_.force_passes += 1;
+    e.timers_.force_pass_threads += nthreads;
     const int nw = static_cast<int>(e.walls_.size());
     const Vec3 g = e.cfg_.gravity;
     const View view{Periods(e.domain_), e.nl_.pi.data(), e.nl_.pj.data(), e.x_.data(),
@@ -122,9 +127,14 @@ class PairKernel final : public ForceKernel {
         F += Fw;
         T += Tw;
       }
-      if (e.motion_[i] == static_cast<std::uint8_t>(Motion::Free)) F += e.m_[i] * g + e.f_ext_[i];
+      const bool free = e.motion_[i] == static_cast<std::uint8_t>(Motion::Free);
+      if (free) F += e.m_[i] * g + e.f_ext_[i];
       e.f_[i] = F;
       e.t_[i] = T;
+      if (free && kick_h > 0.0) {
+        e.v_[i] += (kick_h * e.inv_m_[i]) * F;
+        e.w_[i] += (kick_h * e.inv_I_[i]) * T;
+      }
     };
     if (nthreads == 1) {
       // One thread: accumulate straight into the particles. Pairs are sorted by (i, j), so every

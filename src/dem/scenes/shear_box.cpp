@@ -173,6 +173,7 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   j["dt"] = eng.dt();
   j["skin"] = eng.skin();
   j["threads"] = omp_get_max_threads();
+  j["mean_threads"] = eng.timers().force_passes > 0 ? eng.timers().force_pass_threads / eng.timers().force_passes : 1.0;
   j["wall_time"] = wall;
   j["particle_steps_per_s"] = static_cast<double>(eng.size()) * steps / wall;
   j["prep_steps"] = prep_steps;
