@@ -1,10 +1,10 @@
-// Phase averaging of the baffled drum (dem/scenes/tumbler_phase.hpp) on synthetic particle fields
+// Phase averaging of the baffled drum (dem/scenes/tumbler/phase.hpp) on synthetic particle fields
 // whose surface, layer base, flux, IS and baffle cut are known exactly.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "dem/scenes/tumbler_phase.hpp"
+#include "dem/scenes/tumbler/phase.hpp"
 
 using namespace segflow::dem::scenes;
 

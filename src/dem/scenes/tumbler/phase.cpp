@@ -1,4 +1,4 @@
-#include "dem/scenes/tumbler_phase.hpp"
+#include "dem/scenes/tumbler/phase.hpp"
 
 #include <algorithm>
 #include <cmath>

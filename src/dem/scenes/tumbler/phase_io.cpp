@@ -1,7 +1,7 @@
 #include <cmath>
 #include <limits>
 
-#include "dem/scenes/tumbler_phase.hpp"
+#include "dem/scenes/tumbler/phase.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace segflow::dem::scenes {
