@@ -286,7 +286,7 @@ bool Engine::integrate_first_half() {
     return moved_beyond_skin(i, lim2);
   };
   int moved = 0;
-  if (n >= kParallelStream) {
+  if (n >= kParallelMin && threads_ > 1) {
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(| : moved)
     for (std::size_t i = 0; i < n; ++i) moved |= drift(i) ? 1 : 0;
   } else {
