@@ -34,7 +34,7 @@ Schema dem_schema(const std::string& scene, const std::string& bridge_law, const
                  "time step (0: min(0.2 t_Rayleigh, t_Hertz/50); larger values warn)"));
   s.add(real_key("dem.skin", "m", 0.0, 0.0, 1.0,
                  "Verlet skin: pairs closer than r_i + r_j + skin are listed; the list is rebuilt when a particle "
-                 "has moved skin/2 (0: 0.2 r_min)"));
+                 "has moved skin/2 (0: adaptive, 0.2 r_min to r_min, aiming at 10-40 steps between rebuilds; results are the same bits for any skin)"));
   s.add(string_key("dem.thread_policy", std::string("adaptive"), {"adaptive", "fixed"},
                    "adaptive: up to the OpenMP thread count, but one thread while the machine has no idle core "
                    "(load average, checked every second; results do not depend on it); fixed: always that count"));

@@ -170,7 +170,6 @@ std::vector<std::string> Engine::initialize() {
     dt_ = ts_.recommended;
   }
   if (!(dt_ > 0.0)) throw InputError("DEM: no time step (no deformable particles and dt = 0)");
-  skin_ = cfg_.skin > 0.0 ? cfg_.skin : 0.2 * r_min;
   rupture_max_ = 0.0;
   if (bridge_) {
     bool any_wet = false;
@@ -179,6 +178,7 @@ std::vector<std::string> Engine::initialize() {
       rupture_max_ = std::max(bridge_->rupture_distance(2.0 * r_max, false),
                               bridge_->rupture_distance(r_max, true));
   }
+  set_skin_range(r_min, r_max);
   for (std::size_t i = 0; i < n; ++i) wrap(x_[i]);
   inv_mc_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
@@ -193,8 +193,36 @@ std::vector<std::string> Engine::initialize() {
   return warnings;
 }
 
+// Skin range: a fixed dem.skin, or the adaptive one from 0.2 r_min up to r_min, kept below the
+// largest skin a periodic axis allows (the box must span twice the interaction range).
+void Engine::set_skin_range(double r_min, double r_max) {
+  adapt_skin_ = !(cfg_.skin > 0.0);
+  skin_min_ = adapt_skin_ ? 0.2 * r_min : cfg_.skin;
+  skin_max_ = adapt_skin_ ? r_min : cfg_.skin;
+  for (int a = 0; a < 3; ++a)
+    if (domain_.periodic[a])
+      skin_max_ = std::min(skin_max_, 0.999 * (0.5 * domain_.length()[a] - 2.0 * r_max - rupture_max_));
+  skin_max_ = std::max(skin_max_, skin_min_);
+  skin_ = skin_min_;
+  built_at_step_ = step_;
+}
+
+// The adaptive skin: grown by 1.25 while builds come fewer than kFewSteps apart, shrunk while
+// more than kManySteps. A thin skin in a fast flow rebuilds every few steps (the 8.8 m/s shear
+// cell: every 2-3 steps, 56 % of the run in builds); a thick one lists pairs that never touch.
+// Listed pairs that do not touch add exact zeros, so the results are the same bits for any skin.
+void Engine::adapt_skin() {
+  constexpr long kFewSteps = 10, kManySteps = 40;
+  const long since = step_ - built_at_step_;
+  built_at_step_ = step_;
+  if (!adapt_skin_ || rebuilds_ == 0) return;
+  if (since < kFewSteps) skin_ = std::min(skin_max_, 1.25 * skin_);
+  else if (since > kManySteps) skin_ = std::max(skin_min_, skin_ / 1.25);
+}
+
 void Engine::rebuild_neighbours() {
   const auto t0 = Clock::now();
+  adapt_skin();
   const std::size_t n = x_.size();
   std::vector<std::int32_t>& body = body_;
   body.resize(n);
@@ -451,6 +479,7 @@ void Engine::restore_state(const State& s) {
   time_ = s.time;
   dt_ = s.dt;
   step_ = s.step;
+  built_at_step_ = s.step;
   x_ = s.x;
   v_ = s.v;
   w_ = s.w;

@@ -94,7 +94,7 @@ struct PairHistories {
 struct EngineConfig {
   double dt = 0.0;                    // s; 0 = recommended_dt()
   Vec3 gravity{0, 0, -9.81};          // m/s^2
-  double skin = 0.0;                  // Verlet skin, m; 0 = 0.2 r_min
+  double skin = 0.0;                  // Verlet skin, m; 0 = adaptive (Engine::adapt_skin)
   std::string normal_law = "thornton";
   std::string tangential_law = "walton_braun";
   std::string bridge_law;             // empty: dry
@@ -217,6 +217,8 @@ class Engine {
     return s > 0.0 ? 1.0 / s : m_[i] * m_[j] / (m_[i] + m_[j]);
   }
   double wall_mass(std::size_t i) const { return m_[i]; }
+  void set_skin_range(double r_min, double r_max);
+  void adapt_skin();
   bool integrate_first_half();  // true when a particle moved more than skin/2 since the build
   void integrate_driven_bodies();
   void update_prescribed();
@@ -271,6 +273,9 @@ class Engine {
   double threads_checked_ = -1.0;  // steady-clock time of the last choose_threads, s
   ThreadBudget budget_;
   double dt_ = 0.0, time_ = 0.0, skin_ = 0.0;
+  double skin_min_ = 0.0, skin_max_ = 0.0;  // range of the skin (equal when dem.skin is set)
+  bool adapt_skin_ = false;
+  long built_at_step_ = 0;  // step of the last neighbour build
   long step_ = 0, rebuilds_ = 0;
   bool initialized_ = false;
   TimeStep ts_;

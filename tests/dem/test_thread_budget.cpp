@@ -27,17 +27,22 @@ TEST(ThreadBudget, ThreadsAreTheNearestWholeIdleCoreCount) {
 }
 
 TEST(ThreadBudget, OwnBusyThreadsAreNotCountedAsOthers) {
-  // This process burns CPU on one thread for 0.3 s between two samples; the others' share stays
-  // far below that (other processes on a shared machine may add some, never our own 0.3 s).
+  // This process burns 0.2 s of CPU on one thread between two samples (however long a loaded
+  // machine makes that take): the machine's busy time includes it, to the 10 ms tick of
+  // /proc/stat on each of the cores.
   const auto before = read_cpu_sample();
   if (!before) GTEST_SKIP() << "no /proc/stat";
   const auto t0 = std::chrono::steady_clock::now();
   volatile double x = 0;
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(300)) x = x + 1.0;
-  const auto after = read_cpu_sample();
+  auto after = read_cpu_sample();
+  while (after->own - before->own < 0.2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
+    for (int k = 0; k < 100000; ++k) x = x + 1.0;
+    after = read_cpu_sample();
+  }
   ASSERT_TRUE(after);
-  EXPECT_GT(after->own - before->own, 0.2);
-  EXPECT_GE(after->machine_busy - before->machine_busy, after->own - before->own - 0.03);
+  ASSERT_GE(after->own - before->own, 0.2);
+  EXPECT_GE(after->machine_busy - before->machine_busy,
+            after->own - before->own - 0.01 * 2 * cores_available());
   ThreadBudget budget;
   EXPECT_EQ(budget.usable(1), 1);
   const int t = budget.usable(64);

@@ -42,6 +42,7 @@ nlohmann::json run(const std::string& case_file, std::vector<std::string> sets, 
   nlohmann::json j = dem::SceneRegistry::instance().get(c.str("scene.kind")).run(c, ctx, h5);
   omp_set_num_threads(1);
   j.erase("wall_time");
+  j.erase("neighbour");  // skin and rebuild count: a restart rebuilds the list (same physics bits)
   return j;
 }
 

@@ -101,3 +101,28 @@ TEST(ShearCellDem, InconsistentKeysAreInputErrors) {
   EXPECT_THROW(run_scene("shear_cell_dem.toml", {"intruder.wet=\"true\""}), segflow::InputError);  // no bridge law
   EXPECT_THROW(run_scene("tumbler_dem.toml", {"tumbler.particles=100000"}), segflow::InputError);  // does not fit
 }
+
+// The adaptive Verlet skin (dem.skin = 0) grows in a fast cell, where the list would otherwise be
+// rebuilt every few steps, and changes no bit of the physics: listed pairs that do not touch add
+// exact zeros. Compared with a fixed skin at the adaptive range's floor (0.2 r_min).
+TEST(ShearCellDem, AdaptiveSkinRebuildsLessAndGivesTheSameBits) {
+  const std::vector<std::string> fast = small_cell({"shear.wall_velocity=2", "shear.strain=2", "shear.settle_strain=0.5",
+                                                    "shear.compress_strain=1", "shear.polydispersity=0"});
+  auto adaptive = run_scene("shear_cell_dem.toml", fast);
+  const double r_min = 0.0045;  // particle.d = 9 mm, monodisperse
+  auto fixed = run_scene("shear_cell_dem.toml", [&] {
+    auto s = fast;
+    s.push_back("dem.skin=" + std::to_string(0.2 * r_min));
+    return s;
+  }());
+  const auto na = adaptive.at("neighbour"), nf = fixed.at("neighbour");
+  EXPECT_NEAR(nf.at("skin_final").get<double>(), 0.2 * r_min, 1e-12);
+  EXPECT_GT(na.at("skin_final").get<double>(), 0.2 * r_min * 1.2);  // grew at least once
+  EXPECT_LT(na.at("rebuilds").get<double>(), 0.7 * nf.at("rebuilds").get<double>());
+  for (auto* j : {&adaptive, &fixed}) {
+    j->erase("neighbour");
+    j->erase("wall_time");
+    j->erase("case_resolved_toml");
+  }
+  EXPECT_EQ(adaptive.dump(), fixed.dump());
+}

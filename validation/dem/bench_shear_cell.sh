@@ -8,7 +8,8 @@
 #   mode = speed  : A B A B timing (3 x each code) at the first wall speed (default 8.8 m/s, I ~ 0.5)
 #   mode = parity : one run of each code per wall speed (default 0.88 3.5 8.8 m/s: I ~ 0.05, 0.2, 0.5),
 #                   the table mu_eff / phi / z / I with standard errors
-# Speed is whole-process CPU time (user + sys) for the same run (same atoms, same steps) in both.
+# Speed is whole-process CPU time (user + sys) for the same run (same atoms, same steps) in both;
+# in speed mode LAMMPS writes no dump (segflow still samples its probes in-process).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -26,6 +27,7 @@ base=(--set 'dem.normal_law="hertz_damped"' --set contact.restitution=0.7 --set 
       --set shear.settle_strain=4 --set shear.compress_strain=2)
 cpu_of() { awk '{print $1 + $2}' "$1"; }
 jget() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(d.get(sys.argv[2], 'nan'))" "$@"; }
+skin_of() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['neighbour']['skin_final'])" "$1"; }
 
 run_pair() {  # $1 = wall speed, $2 = tag; leaves $work/$2.{seg,lmp}.{json,cpu}
   local U=$1 t=$2 sets=("${base[@]}" --set shear.wall_velocity="$1")
@@ -33,6 +35,12 @@ run_pair() {  # $1 = wall speed, $2 = tag; leaves $work/$2.{seg,lmp}.{json,cpu}
     --quiet --json --out "$work/$t.h5" > "$work/$t.seg.json"
   rm -rf "$work/$t.d"; mkdir -p "$work/$t.d"
   "$seg" dem export --format lammps shear_cell_dem "$work/$t.d" "${sets[@]}" > /dev/null
+  # Timing compares the dynamics: LAMMPS' text dump (~17 % of its loop) is only for parity.
+  # LAMMPS gets the skin segflow's adaptive skin ended with (a thicker skin helps LAMMPS too).
+  if [ "$mode" = speed ]; then
+    sed -i '/^dump/d' "$work/$t.d/in.segflow"
+    sed -i "s/^neighbor .* bin/neighbor $(skin_of "$work/$t.seg.json") bin/" "$work/$t.d/in.segflow"
+  fi
   (cd "$work/$t.d" && OMP_NUM_THREADS=1 /usr/bin/time -f "%U %S" -o "$work/$t.lmp.cpu" \
     lmp -in in.segflow -log log.lammps -screen none)
   if [ "$mode" = parity ]; then
@@ -48,7 +56,8 @@ if [ "$mode" = speed ]; then
     run_pair "${speeds[0]}" "r$r"
     n=$(jget "$work/r$r.seg.json" particles); s=$(jget "$work/r$r.seg.json" steps)
     cs=$(cpu_of "$work/r$r.seg.cpu"); cl=$(cpu_of "$work/r$r.lmp.cpu")
-    python3 -c "n,s,cs,cl=$n,$s,$cs,$cl; print(f'run $r: {n} atoms x {s} steps; segflow {cs:.2f} s CPU = {n*s/cs:.3e} /CPU-s, LAMMPS {cl:.2f} s = {n*s/cl:.3e} /CPU-s, ratio {cl/cs:.2f}')"
+    sk=$(skin_of "$work/r$r.seg.json")
+    python3 -c "n,s,cs,cl=$n,$s,$cs,$cl; print(f'run $r: {n} atoms x {s} steps, skin $sk m; segflow {cs:.2f} s CPU = {n*s/cs:.3e} /CPU-s, LAMMPS {cl:.2f} s = {n*s/cl:.3e} /CPU-s, ratio {cl/cs:.2f}')"
   done
 else
   printf "%-6s %-9s %-22s %-22s %-8s %s\n" U quantity segflow LAMMPS "diff %" "diff/SE"

@@ -226,6 +226,8 @@ void summary_run(nlohmann::json& j, const Cell& cell, const Spec& sp, const Intr
   j["steady_window"] = {t_steady, rec.S[0].v.back()};
   j["compaction_end"] = lc.t_handover;
   j["dt"] = eng.dt();
+  // The list's schedule: a restart rebuilds the list, so these differ from an unbroken run.
+  j["neighbour"] = {{"skin_final", eng.skin()}, {"rebuilds", eng.rebuild_count()}};
   j["steps"] = eng.step_count();
   j["particles"] = static_cast<long>(cell.bulk_ids.size() + cell.intr_ids.size());
   j["wall_particles"] = static_cast<long>(cell.bottom.size() + cell.lid.size());
