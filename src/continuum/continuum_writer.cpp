@@ -80,6 +80,7 @@ nlohmann::json continuum_summary_json(const LoadedCase& L, const ContinuumResult
   j["max_bound_violation_repaired"] = r.max_bound_violation;
   j["solver"] = solver_stats_json(r.stats);
   j["path"] = r.path;
+  if (r.periodic.on) j["periodic"] = periodic_json(r.periodic);
   if (r.pseudo.steps > 0) j["pseudo_transient"] = solver_stats_json(r.pseudo);
   if (r.newton.attempted)
     j["newton"] = {{"converged", r.newton.converged},
@@ -140,6 +141,7 @@ void write_continuum_h5(const std::string& path, const LoadedCase& L, const Cont
   f.attr("/", "path", r.path);
   f.attr("/", "wall_s", r.wall_s);
   write_solver_stats(f, "/solver", r.stats);
+  if (r.periodic.on) write_periodic_h5(f, r.periodic);
   if (r.pseudo.steps > 0) write_solver_stats(f, "/solver/pseudo_transient", r.pseudo);
   if (r.newton.attempted) {
     f.attr("/solver/newton", "converged", static_cast<long>(r.newton.converged));
@@ -179,7 +181,14 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
     os << "; " << 100.0 * r.IS_error_low / r.IS_steady << " .. " << 100.0 * r.IS_error_high / r.IS_steady
        << " % for orders 2 .. 1)\n";
   }
-  if (r.newton.converged) {
+  if (r.periodic.on) {
+    const PeriodicSummary& p = r.periodic;
+    os << "  periodic IS          period mean " << p.IS_mean << ", min " << p.IS_min << ", max " << p.IS_max
+       << " over the last revolution (T = " << p.period << " s)\n";
+    os << "  periodic state       " << (p.converged ? "reached" : "NOT reached") << " after " << p.periods
+       << " revolutions (max|c(t + T) - c(t)| = " << p.change_per_period.back() << "); period-mean IS within 1 % from revolution "
+       << p.periods_to_IS << "\n";
+  } else if (r.newton.converged) {
     if (std::isnan(r.t_steady))
       os << "  IS within 1 %        not computed (numerics.t_steady = none: no time integration)\n";
     else if (r.t_steady >= 0.0 && r.t_steady_resolution > 0)

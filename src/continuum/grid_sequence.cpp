@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "continuum/baffle_periodic.hpp"
 #include "continuum/steady_solve.hpp"
 #include "measure/intensity.hpp"
 
@@ -140,6 +141,7 @@ ContinuumResult run_continuum(ContinuumProblem& problem, const NumericsOptions& 
 ContinuumResult run_continuum_case(LoadedCase& L, bool progress_bar, const std::vector<double>& start) {
   const NumericsOptions& opt = L.numerics;
   ContinuumProblem& base = *L.problem;
+  if (base.period() > 0.0) return run_periodic(base, opt, progress_bar);  // the baffled drum (issue 13)
   if (!(opt.accuracy > 0.0) || !sequencing_applies(base, opt)) return run_continuum(base, opt, progress_bar, start);
   // Double from the companion of the case's grid until the estimate meets the accuracy.
   const auto t0 = std::chrono::steady_clock::now();

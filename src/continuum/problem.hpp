@@ -52,6 +52,9 @@ class ContinuumProblem {
   // the steady state, so that Newton starts inside its basin. The time path's steady test is
   // not applied before it either.
   virtual double newton_warmup() const { return 2.0 / relaxation_rate(); }
+  // s; > 0: the problem is time-periodic with this period (the baffled drum) and is solved to its
+  // periodic state (continuum/baffle_periodic.hpp) instead of a steady one.
+  virtual double period() const { return 0.0; }
   double initial_mass() const { return static_cast<double>(initial_mass_); }
   // Grid sequencing (runner.hpp): the number of cells across the domain that sets the grid
   // (0: the geometry has no such number), the same problem with n of them (nullptr when n does

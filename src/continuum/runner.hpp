@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "continuum/continuum_case.hpp"
+#include "continuum/periodic_summary.hpp"
 #include "measure/intensity.hpp"
 #include "time/kinsol_steady.hpp"
 #include "time/solver_stats.hpp"
@@ -68,6 +69,7 @@ struct ContinuumResult {
   double IS_error = NAN, IS_error_low = NAN, IS_error_high = NAN;  // order 2; bracket for orders 2 .. 1
   double observed_order = NAN;         // from three grids, when there are three
   std::size_t t_steady_resolution = 0; // grid whose time integration gave t_steady and the series
+  PeriodicSummary periodic;            // time-periodic problems (the baffled drum): IS over the last period
 };
 
 // Runs `problem` on its own grid (grid sequencing through a coarser companion when enabled).

@@ -207,7 +207,8 @@ void TumblerProblem::evaluate(double t, const double* c, double* dcdt, bool stea
   const auto& off = grid_.column_offsets();
   const auto& up_cell = grid_.up_cell();
   const auto& dn_cell = grid_.down_cell();
-  const auto& U = grid_.face_flux();
+  const bool moved = flow_ && !steady && !mode_ && flow_->flow_at(t, flow_now_);  // the baffled drum
+  const auto& U = moved ? flow_now_.U : grid_.face_flux();
   const auto& xf_up = grid_.face_upstream();
   const auto& Vb_col = grid_.bottom_flux();
   const auto& dxi = grid_.xi_widths();
@@ -247,14 +248,23 @@ void TumblerProblem::evaluate(double t, const double* c, double* dcdt, bool stea
       const std::size_t lo = n0 + j - 1, hi = n0 + j;
       const double cL = c[lo] + 0.5 * sy_[lo], cR = c[hi] - 0.5 * sy_[hi];
       double w = w_face_[f0 + j], D = D_face_[f0 + j];
-      if (c_dep_closure_ || c_dep_diffusion_) {
+      const double shear = moved ? flow_now_.shear[f0 + j] : 1.0;  // 0: under a baffle, not sheared
+      if (shear == 0.0) {
+        w = D = 0.0;
+      } else if (c_dep_closure_ || c_dep_diffusion_ || shear != 1.0) {
         FlowState st = face_state_[f0 + j];
         st.c = clip01(0.5 * (cL + cR));
-        if (c_dep_closure_) w = closure_->w_s(st);
-        if (c_dep_diffusion_) D = diffusion_->D(st);
+        st.shear_rate *= shear;
+        st.inertia *= shear;
+        if (c_dep_closure_ || shear != 1.0) w = closure_->w_s(st);
+        if (c_dep_diffusion_ || shear != 1.0) D = diffusion_->D(st);
       }
       const double seg = low_order_ ? donor_acceptor_flux(cL, cR, w) : godunov_segregation_flux(cL, cR, w);
       fy_[f0 + j] = dxi[i] * seg - D * K_face[f0 + j] * (c[hi] - c[lo]);
+      if (moved) {  // advection across streamlines where a baffle displaces them (upwind)
+        const double G = flow_now_.G[f0 + j];
+        fy_[f0 + j] += G > 0.0 ? G * cL : G * cR;
+      }
     }
   }
   for (std::size_t i = 0; i < nx; ++i)

@@ -27,6 +27,7 @@
 
 #include "continuum/bed_delay_line.hpp"
 #include "continuum/geometry_registry.hpp"
+#include "continuum/layer_flow.hpp"
 #include "continuum/streamtube_grid.hpp"
 #include "continuum/tumbler_box_sampler.hpp"
 #include "continuum/tumbler_initial.hpp"
@@ -37,7 +38,7 @@
 
 namespace segflow {
 
-class TumblerProblem final : public ContinuumProblem, public FvSystem {
+class TumblerProblem : public ContinuumProblem, public FvSystem {
  public:
   explicit TumblerProblem(const ProblemInputs& in);
   // The same drum with `settings` (e.g. another grid) instead of the case's keys.
@@ -106,6 +107,12 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
     return bed_.value(k, t - s, t, c[grid_.outflow_cell(k)]);
   }
 
+ protected:
+  // A time-dependent layer flow in place of the steady one (the baffled drum,
+  // baffled_tumbler.hpp); nullptr: the steady flow of the grid.
+  void set_layer_flow(std::shared_ptr<const LayerFlowModel> f) { flow_ = std::move(f); }
+  const ProblemInputs& inputs() const { return in_; }
+
  private:
   class SteadyView final : public FvSystem {
    public:
@@ -158,6 +165,8 @@ class TumblerProblem final : public ContinuumProblem, public FvSystem {
   ModeView mode_view_{*this};
   bool mode_ = false;                          // evaluate() inside ModeView::rhs
   std::vector<double> mode_base_, mode_gain_;  // per band: steady outflow, e^{sigma tau}
+  std::shared_ptr<const LayerFlowModel> flow_;  // set_layer_flow
+  LayerFlow flow_now_;                          // scratch of evaluate: the layer flow at t
 };
 
 }  // namespace segflow

@@ -276,6 +276,8 @@ void write_pictures(const ContinuumProblem& p, const std::string& stem, double t
 }
 
 const FieldWriterRegistry::Registration registration({"tumbler", write_fields, write_pictures});
+// The baffled drum (baffled_tumbler.hpp) is a tumbler: the same fields and pictures.
+const FieldWriterRegistry::Registration baffled({"tumbler_baffle", write_fields, write_pictures});
 
 }  // namespace
 }  // namespace segflow

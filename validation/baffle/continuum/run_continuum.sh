@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The continuum baffled drum at every DEM point of validation/baffle (issue 13 §2): cases/tumbler_baffle.toml
+# with each DEM run's RPM, fill, dynamic angle and measured layer shear rate (the layer's kinematic
+# inputs; the baffle's effect is the model's), the density pair (3 mm glass / steel) and the size
+# pair (3 mm / 2.25 mm glass). Writes validation/baffle/continuum/<run>.json (the run's JSON
+# summary) and then compare.md / compare.csv (compare.py) against the DEM's period-mean IS.
+# Usage (from the repository root): validation/baffle/continuum/run_continuum.sh [BUILD_DIR] [--set KEY=VALUE ...]
+set -euo pipefail
+build=${1:-build}
+shift || true
+extra=("$@")
+seg=$(realpath "$build/segflow")
+here=$(cd "$(dirname "$0")" && pwd)
+dem=$(dirname "$here")
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+echo "uptime: $(uptime)"
+for f in "$dem"/density_rpm*.json "$dem"/size_rpm*.json; do
+  run=$(basename "$f" .json)
+  read -r rpm fill theta gdot < <(python3 - "$f" <<'PY'
+import json, re, sys
+j = json.load(open(sys.argv[1]))
+rpm = re.search(r"\nrpm = ([-0-9.eE+]+)", j["case_resolved_toml"]).group(1)
+print(rpm, j["fill"], j["dynamic_angle"], j["layer_shear_rate"])
+PY
+)
+  mix=()
+  case $run in size_*) mix=(--set species2.d=0.00225 --set species2.rho=2500.0) ;; esac
+  /usr/bin/time -f "$run: wall %e s, cpu %U s" nice -n 10 "$seg" --case tumbler_baffle --quiet --json --no-plots \
+    --set flow.rpm="$rpm" --set geometry.fill="$fill" --set flow.dynamic_angle="$theta" --set flow.shear_rate="$gdot" \
+    "${mix[@]}" "${extra[@]}" --out "$tmp/$run.h5" > "$here/$run.json.part"
+  mv "$here/$run.json.part" "$here/$run.json"
+done
+python3 "$here/compare.py"
