@@ -341,6 +341,7 @@ nlohmann::json TumblerProblem::regime() const {
                       {"shear_rate_effective_mid_1_per_s", face_state_[mid].shear_rate},
                       {"layer_exchange", LayerExchange::name(set_.exchange)},
                       {"shear_rate_source", set_.shear_rate_given ? "given (flow.shear_rate)" : "Eq. 3-3, M = 1.36 unless set"},
+                      {"dynamic_angle_deg", set_.theta * 180.0 / M_PI},  // flow.angle_law = mu-of-I: solved
                       {"pressure_mid_Pa", face_state_[mid].pressure},
                       {"rotation_rad_per_s", omega},
                       {"period_s", 2.0 * M_PI / omega},

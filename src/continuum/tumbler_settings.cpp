@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "continuum/layer_angle.hpp"
 #include "continuum/regime_checks.hpp"
 #include "core/case.hpp"
 #include "core/resource_budget.hpp"
@@ -12,6 +13,28 @@
 namespace segflow {
 namespace {
 constexpr double kDeg = M_PI / 180.0;
+// flow.angle_law = mu-of-I: theta from the layer's mu(I) balance (continuum/layer_angle.hpp).
+void solve_dynamic_angle(const Case& c, double d, double g, TumblerSettings& s) {
+  for (const char* k : {"flow.dynamic_angle", "flow.shear_rate"})
+    if (c.given(k)) c.fail(k, "is solved with flow.angle_law = \"mu-of-I\"; leave it out or use angle_law = \"given\"");
+  if (!c.given("flow.mu_0")) c.fail("flow.mu_0", "flow.angle_law = \"mu-of-I\" needs flow.mu_0 (mu of the layer at I = 0)");
+  LayerAngleInputs in;
+  in.omega = s.omega;
+  in.L = s.sec.L;
+  in.d = d;
+  in.g = g;
+  in.packing = s.packing;
+  in.theta_s = s.theta_s;
+  in.M = c.real("flow.M");
+  in.mu_0 = c.real("flow.mu_0");
+  in.mu_slope = c.real("flow.mu_slope");
+  try {
+    s.theta = solve_layer_angle(in).theta;
+  } catch (const std::domain_error& e) {
+    c.fail("flow.rpm", std::string("flow.angle_law = \"mu-of-I\" (flow.mu_0, flow.mu_slope): ") + e.what());
+  }
+}
+
 }  // namespace
 
 void declare_tumbler_keys(Schema& s) {
@@ -23,6 +46,14 @@ void declare_tumbler_keys(Schema& s) {
   s.add(real_key("flow.static_angle", "deg", 24.0, 0.0, 89.0, "static angle of repose theta_s (Eq. 3-3)"));
   s.add(real_key("flow.shear_rate", "1/s", std::nullopt, 0.0, 1e5, "layer shear rate; unset: Eq. 3-3 from the angles", true));
   s.add(real_key("flow.M", "-", 1.36, 0.0, 100.0, "constant M of Eq. 3-3 (Chou & Lee)", true));
+  s.add(string_key("flow.angle_law", std::string("given"), {"given", "mu-of-I"},
+                   "dynamic angle: given = flow.dynamic_angle at every RPM; mu-of-I = solved from the layer's balance "
+                   "tan theta = flow.mu_0 + flow.mu_slope I_mid with Eq. 3-3 and delta0 = L sqrt(omega/gamma_dot), so the "
+                   "shear rate rises with RPM (continuum/layer_angle.hpp)"));
+  s.add(real_key("flow.mu_0", "-", std::nullopt, 0.0, 10.0, "mu(I) = mu_0 + mu_slope I of the layer (flow.angle_law = mu-of-I)"));
+  s.add(real_key("flow.mu_slope", "-", 0.281, 0.0, 10.0,
+                 "d mu / d I of the layer (mu-of-I); default: segflow's DEM shear cell, mu_core against I over the 7 "
+                 "confined runs of validation/fit/dem (I = 0.06-0.64), validation/matrix/NOTES.md"));
   s.add(string_key("flow.layer_exchange", std::string("mass-consistent"), {"thin-layer", "mass-consistent"},
                    "layer-bed exchange (physics.md §8 D2, continuum/layer_exchange.hpp; default: the one the DEM regression matrix "
                    "favours, validation/matrix/NOTES.md): thin-layer = KMO omega x through "
@@ -54,6 +85,7 @@ TumblerSettings read_tumbler_settings(const Case& c, const Mixture& mix) {
   s.packing = c.real("flow.packing_fraction");
   const double d = mix.d_mean(mix.c0), g = mix.g;
   s.shear_rate_given = c.given("flow.shear_rate");
+  if (c.str("flow.angle_law") == "mu-of-I") solve_dynamic_angle(c, d, g, s);
   if (s.shear_rate_given) {
     s.shear_rate = c.real("flow.shear_rate");
   } else {

@@ -3,7 +3,8 @@
 // (tests/regression/test_tumbler_dem_is.cpp).
 //
 // Each point's continuum case is cases/matrix_<id>.toml (validation/matrix/make_cases.py: geometry
-// from the point, theta and theta_s calibrated once from the DEM run gs_r10_f50, default closure
+// from the point, theta_c and theta_s calibrated once from the DEM run gs_r10_f50 and theta solved per point
+// from the layer's mu(I) balance (flow.angle_law = mu-of-I), default closure
 // set); its DEM reference is validation/matrix/dem/<id>.json (validation/matrix/run_dem.sh). To stay
 // inside the CI budget the test solves each case on a coarser grid (cells_across below), chosen
 // so that its steady IS is within 0.005 of the case's own 28-streamtube grid (both recorded here,
@@ -19,6 +20,7 @@
 //    table (make_table.py prints it) and says so in validation/matrix/NOTES.md.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -58,8 +60,8 @@ class MatrixPoint : public ::testing::TestWithParam<Recorded> {};
 TEST_P(MatrixPoint, ContinuumAgainstStoredDemReference) {
   const Recorded& p = GetParam();
   const auto ref = read_json(source("validation/matrix/dem/" + std::string(p.id) + ".json"));
-  // The matrix's DEM steady IS: the last two revolutions (validation/matrix/late_window.py says why
-  // not the scene's MSER window).
+  // The matrix's DEM steady IS: the last third of the run, at least two revolutions
+  // (validation/matrix/late_window.py says why not the scene's MSER window).
   const auto st = read_json(source("validation/matrix/dem/" + std::string(p.id) + ".steady.json"));
   const auto& dc = ref.at("dem_case");
   const auto& ds = ref.at("dem_summary");
@@ -67,13 +69,15 @@ TEST_P(MatrixPoint, ContinuumAgainstStoredDemReference) {
   EXPECT_NEAR(IS_dem, p.IS_dem, 1e-6) << "the DEM reference changed";
   ASSERT_GT(se, 0.0);
   ASSERT_LT(se, 0.02);
-  // A plateau estimate of a real run: inside (0, 1/2], its window the last two revolutions of the run.
+  // A plateau estimate of a real run: inside (0, 1/2], its window the last third of the run (>= 2 revolutions).
   // (Not "above random mixing": the competing size+density point is mixed in the DEM, 0.078 against
   // a random-mixing IS of 0.087 on its 10 boxes.)
   EXPECT_GT(IS_dem, 0.0);
   EXPECT_LE(IS_dem, 0.5);
   EXPECT_NEAR(st.at("window_revolutions")[1].get<double>(), ds.at("revolutions").get<double>(), 1e-6);
-  EXPECT_NEAR(st.at("window_revolutions")[1].get<double>() - st.at("window_revolutions")[0].get<double>(), 2.0, 1e-9);
+  const double revs = ds.at("revolutions").get<double>();
+  EXPECT_NEAR(st.at("window_revolutions")[1].get<double>() - st.at("window_revolutions")[0].get<double>(),
+              std::max(2.0, revs / 3.0), 1e-9);
   EXPECT_NEAR(std::abs(p.IS_coarse - p.IS_default), 0.0, 0.005) << "recorded coarse grid is not within 0.005";
 
   auto L = load_continuum_case(RawCase::from_file(source("cases/matrix_" + std::string(p.id) + ".toml")),

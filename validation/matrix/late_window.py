@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""The matrix's DEM steady IS: the last two revolutions of each run (dem/<id>.json -> dem/<id>.steady.json).
+"""The matrix's DEM steady IS: the last third of each run, at least two revolutions (dem/<id>.json ->
+dem/<id>.steady.json; 12-revolution runs: revolutions 8-12).
 
 Why not the scene's MSER plateau (the `steady` block of dem/<id>.json): from a mixed start the matrix
 runs (5-7 revolutions, the cost the shared machine allowed) are still rising slowly, and MSER keeps
@@ -20,7 +21,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 spec = importlib.util.spec_from_file_location("mr", os.path.join(HERE, "..", "tumbler_dem", "make_reference.py"))
 mr = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(mr)
-REVS = 2.0
+MIN_REVS = 2.0
+
+
+def window_revolutions(revs):
+    return max(MIN_REVS, revs / 3.0)
 
 
 def steady(ref):
@@ -28,7 +33,7 @@ def steady(ref):
     t, IS, ISn = s["t_s"], s["IS"], s["IS_normalized"]
     revs = ref["dem_summary"]["revolutions"]
     T = t[-1] / revs
-    t0 = t[-1] - REVS * T
+    t0 = t[-1] - window_revolutions(revs) * T
     per_rev = ref["dem_case"]["tumbler"]["samples_per_revolution"]
     st = mr.window_stats(t, IS, t0, t[-1], per_rev // 2)
     stn = mr.window_stats(t, ISn, t0, t[-1], per_rev // 2)
@@ -40,10 +45,14 @@ def steady(ref):
     res = [p[1] - vm - slope * (p[0] - tm) for p in w]
     s_res = math.sqrt(sum(r * r for r in res) / (len(res) - 2))
     slope_se = s_res * math.sqrt(mr.tau_int(res)[0] / sxx)
-    return {"what": "DEM steady IS of the matrix: mean over the last two revolutions (validation/matrix/late_window.py)",
-            "window_revolutions": [revs - REVS, revs], "IS": st["mean"], "IS_se": st["se"], "IS_raw_window": st,
+    wr = window_revolutions(revs)
+    drift, drift_se = slope * T, slope_se * T
+    return {"what": "DEM steady IS of the matrix: mean over the last third of the run, >= 2 revolutions "
+                    "(validation/matrix/late_window.py)",
+            "window_revolutions": [revs - wr, revs],
+            "plateau": abs(drift) * wr < st["se"], "IS": st["mean"], "IS_se": st["se"], "IS_raw_window": st,
             "IS_normalized": stn["mean"], "IS_normalized_se": stn["se"],
-            "IS_drift_per_revolution": slope * T, "IS_drift_se_per_revolution": slope_se * T,
+            "IS_drift_per_revolution": drift, "IS_drift_se_per_revolution": drift_se,
             "mser": {k: ref["steady"][k] for k in ("IS", "IS_se", "window_revolutions", "IS_drift_per_revolution",
                                                      "IS_drift_se_per_revolution")}}
 
@@ -55,8 +64,8 @@ def main():
         with open(os.path.join(HERE, "dem", pid + ".steady.json"), "w") as f:
             json.dump(out, f, indent=1)
             f.write("\n")
-        print(f"{pid}: last 2 rev IS {out['IS']:.4f} +- {out['IS_se']:.4f}, drift {out['IS_drift_per_revolution']:+.4f} +- "
-              f"{out['IS_drift_se_per_revolution']:.4f}/rev; MSER {ref['steady']['IS']:.4f} +- {ref['steady']['IS_se']:.4f}")
+        print(f"{pid}: window {out['window_revolutions'][0]:.1f}-{out['window_revolutions'][1]:.1f} rev IS {out['IS']:.4f} +- {out['IS_se']:.4f}, drift {out['IS_drift_per_revolution']:+.4f} +- "
+              f"{out['IS_drift_se_per_revolution']:.4f}/rev, plateau {out['plateau']}; MSER {ref['steady']['IS']:.4f} +- {ref['steady']['IS_se']:.4f}")
 
 
 if __name__ == "__main__":

@@ -7,14 +7,21 @@ Per point, taken from the point itself (what a user knows before running anythin
   species-1 fraction), the IS boxes (3 d1), the fill of the settled bed (the amount of material,
   the scene's settled-bed fill: geometry, not flow).
 Calibrated ONCE, from the run named by CALIBRATION (glass/steel, 10 RPM, fill 0.5), and used by
-every point: the dynamic angle theta (the scene's MSER plateau of the fitted free-surface
-angle) and the static angle theta_s that makes Eq. 3-3,
+every point: the dynamic angle theta_c (the scene's plateau of the fitted free-surface angle) and
+the static angle theta_s that makes Eq. 3-3,
   gamma_dot = M sqrt(g sin(theta - theta_s) / (d cos theta_s)),  M = 1.36,
-reproduce that run's measured layer shear rate with its d = 3 mm. Each point's own gamma_dot then
-follows from Eq. 3-3 with its own mean diameter.
+reproduce that run's measured layer shear rate with its d = 3 mm.
+Angle law (--angle-law, default mu-of-I): each point's dynamic angle is solved by the continuum
+from the layer's balance tan theta = mu_0 + b I_mid (flow.angle_law = "mu-of-I",
+src/continuum/layer_angle.hpp), with b = d mu/d I of segflow's DEM shear cell (the 7 confined runs
+of validation/fit/dem, unweighted least squares of mu_core against I) and mu_0 = tan theta_c -
+b I_mid(calibration run), so the calibration run is reproduced and the other points' theta and
+gamma_dot follow from their own RPM, fill and mean diameter. "given": theta_c at every point (the
+session-5 matrix: one gamma_dot per mean diameter for every RPM).
 Everything else is the default closure set (closure.model = rheology, parameter set dem-fit,
 Savage diffusion k_D = 0.042).
-Usage: make_cases.py [--exchange thin-layer|mass-consistent] [--out-dir cases]   (unset: the default exchange)
+Usage: make_cases.py [--exchange thin-layer|mass-consistent] [--angle-law mu-of-I|given] [--out-dir cases]
+(--exchange unset: the default exchange)
 """
 import argparse
 import csv
@@ -26,6 +33,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 CALIBRATION = "gs_r10_f50"
 M, G, D1, R_D = 1.36, 9.81, 3e-3, 10.0
+PACKING = 0.55  # flow.packing_fraction default: the layer pressure of the continuum
+SHEAR_CELL_RUNS = ["U0.15", "U0.25", "U0.4", "U0.7", "U1.2", "U2.0", "U2.4"]  # confined (validation/fit/NOTES.md)
 
 
 def points():
@@ -42,6 +51,37 @@ def eq33(theta, theta_s, d):
     return M * math.sqrt(G * math.sin(theta - theta_s) / (d * math.cos(theta_s)))
 
 
+def half_chord(fill, R):
+    lo, hi = 0.0, 2.0 * math.pi  # f = (Theta - sin Theta) / (2 pi) rises monotonically with Theta
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if (mid - math.sin(mid)) / (2.0 * math.pi) < fill else (lo, mid)
+    return R * math.sin(0.25 * (lo + hi))
+
+
+def mid_inertia(theta, theta_s, d, omega, L):
+    """I at mid-depth of the layer, as src/continuum/layer_angle.cpp forms it."""
+    gdot = eq33(theta, theta_s, d)
+    delta0 = L * math.sqrt(omega / gdot)
+    return gdot * d / math.sqrt(PACKING * G * math.cos(theta) * 0.5 * delta0)
+
+
+def mu_slope():
+    """d mu/d I of the DEM shear cell: unweighted least squares of mu_core on I, with its SE."""
+    I, mu = [], []
+    for run in SHEAR_CELL_RUNS:
+        with open(os.path.join(ROOT, "validation", "fit", "dem", run + ".json")) as f:
+            j = json.load(f)
+        I.append(j["inertia_number"])
+        mu.append(j["mu_core"])
+    n = len(I)
+    im, mm = sum(I) / n, sum(mu) / n
+    sxx = sum((x - im) ** 2 for x in I)
+    b = sum((x - im) * (y - mm) for x, y in zip(I, mu)) / sxx
+    res = [y - mm - b * (x - im) for x, y in zip(I, mu)]
+    return b, math.sqrt(sum(r * r for r in res) / (n - 2) / sxx)
+
+
 def calibrate():
     ref = reference(CALIBRATION)
     s = ref["dem_summary"]
@@ -53,11 +93,24 @@ def calibrate():
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if eq33(theta, mid, D1) > gdot else (lo, mid)
-    return {"run": CALIBRATION, "dynamic_angle_deg": math.degrees(theta), "static_angle_deg": math.degrees(0.5 * (lo + hi)),
-            "shear_rate_1_per_s": gdot, "shear_rate_se_1_per_s": s["layer_shear_rate_se"], "d_m": D1}
+    theta_s = 0.5 * (lo + hi)
+    omega = 2.0 * math.pi * float(ref["dem_case"]["tumbler"]["rpm"]) / 60.0
+    I_c = mid_inertia(theta, theta_s, D1, omega, half_chord(s["fill"], R_D * D1))
+    b, b_se = mu_slope()
+    return {"run": CALIBRATION, "dynamic_angle_deg": math.degrees(theta), "static_angle_deg": math.degrees(theta_s),
+            "shear_rate_1_per_s": gdot, "shear_rate_se_1_per_s": s["layer_shear_rate_se"], "d_m": D1,
+            "I_mid": I_c, "mu_slope": b, "mu_slope_se": b_se, "mu_slope_from": "validation/fit/dem/{" +
+            ",".join(SHEAR_CELL_RUNS) + "}.json: mu_core on inertia_number", "mu_0": math.tan(theta) - b * I_c}
 
 
-def case_text(p, fill, cal, exchange):
+def flow_lines(cal, law):
+    if law == "given":
+        return f"dynamic_angle = {cal['dynamic_angle_deg']:.3f}\nstatic_angle = {cal['static_angle_deg']:.3f}"
+    return (f"static_angle = {cal['static_angle_deg']:.6f}\nangle_law = \"mu-of-I\"\n"
+            f"mu_0 = {cal['mu_0']:.10f}\nmu_slope = {cal['mu_slope']:.6f}")
+
+
+def case_text(p, fill, cal, exchange, law):
     x, r = float(p["species2_fraction"]), float(p["d_ratio"])
     d2 = r * D1
     exchange_line = "" if exchange is None else f'\nlayer_exchange = "{exchange}"'
@@ -67,7 +120,8 @@ def case_text(p, fill, cal, exchange):
 # validation/matrix/dem/{p['id']}.json. Role: {p['role']}.
 # Geometry from the point: 2 R = 2 x 10 d1, fill = the DEM's settled-bed fill, boxes 3 d1.
 # Flow: theta and theta_s calibrated once, from run {cal['run']} (theta = its dynamic angle,
-# theta_s such that Eq. 3-3 gives its measured {cal['shear_rate_1_per_s']:.3f} 1/s at d = 3 mm); gamma_dot by Eq. 3-3.
+# theta_s such that Eq. 3-3 gives its measured {cal['shear_rate_1_per_s']:.3f} 1/s at d = 3 mm); gamma_dot by Eq. 3-3,
+# {"theta = theta_c at every point" if law == "given" else "theta from tan theta = mu_0 + b I_mid (b: DEM shear cell; mu_0: the calibration run)"}.
 #   segflow --case cases/matrix_{p['id']}.toml --json
 [case]
 title = "matrix {p['id']}: {p['mixture']}, {p['rpm']} RPM, fill {fill:.4f}"
@@ -79,8 +133,7 @@ fill = {fill:.4f}
 
 [flow]
 rpm = {float(p['rpm']):g}
-dynamic_angle = {cal['dynamic_angle_deg']:.3f}
-static_angle = {cal['static_angle_deg']:.3f}{exchange_line}
+{flow_lines(cal, law)}{exchange_line}
 
 [mixture]
 c0 = {1.0 - x:g}
@@ -117,6 +170,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--exchange", default=None, choices=["thin-layer", "mass-consistent"],
                     help="unset: the cases take the default flow.layer_exchange")
+    ap.add_argument("--angle-law", default="mu-of-I", choices=["mu-of-I", "given"])
     ap.add_argument("--out-dir", default=os.path.join(ROOT, "cases"))
     a = ap.parse_args()
     cal = calibrate()
@@ -130,7 +184,7 @@ def main():
             continue
         fill = reference(p["id"])["dem_summary"]["fill"]
         with open(os.path.join(a.out_dir, f"matrix_{p['id']}.toml"), "w") as f:
-            f.write(case_text(p, fill, cal, a.exchange))
+            f.write(case_text(p, fill, cal, a.exchange, a.angle_law))
     print(json.dumps(cal))
 
 

@@ -4,7 +4,9 @@ its stored DEM reference, with both layer-bed exchanges (physics.md §8 D2).
 
 For each point of points.csv with a reference dem/<id>.json it runs
   segflow --case cases/matrix_<id>.toml --json --quiet --no-plots --set flow.layer_exchange=<X>
-for X = thin-layer and mass-consistent (cases written by make_cases.py), and writes
+for X = thin-layer and mass-consistent (cases written by make_cases.py), the case as it is (the
+default exchange), and the case with the session-5 kinematics (GIVEN_ANGLE: flow.angle_law = given,
+theta = the calibration run's at every point), and writes
   results.csv, results.md   the table (DEM IS +- SE, continuum IS, difference, difference / SE,
                             normalised-IS difference, both codes' CPU time, kinematics side by side)
   matrix.png                continuum against DEM IS, y = x, DEM error bars (2 SE)
@@ -42,8 +44,11 @@ def h5(path, name):
 
 def noise(pid, ref, p):
     cache = os.path.join(HERE, "dem", pid + ".noise.json")
+    revs = ref["dem_summary"]["revolutions"]
     if os.path.exists(cache):
-        return json.load(open(cache))
+        c = json.load(open(cache))
+        if abs(c.get("revolutions", -1) - revs) < 1e-6:
+            return c
     path = os.path.join(WORK, pid + ".h5")
     if not os.path.exists(path):
         return None
@@ -61,7 +66,7 @@ def noise(pid, ref, p):
         # particles in the box: solid volume / mean particle volume at the box's volume fraction cb of species 1
         n = a * lz * s["phi_bed"] / (cb * v1 + (1 - cb) * v1 * r ** 3) if r != 1 else a * lz * s["phi_bed"] / v1
         var.append(cb * (1 - cb) / n)
-    out = {"boxes": len(var), "binomial_variance": sum(var) / len(var),
+    out = {"boxes": len(var), "binomial_variance": sum(var) / len(var), "revolutions": revs,
            "what": "mean over boxes of c_b (1 - c_b) / n_b from the final box concentrations (make_table.py)"}
     with open(cache, "w") as f:
         json.dump(out, f, indent=1)
@@ -69,13 +74,19 @@ def noise(pid, ref, p):
     return out
 
 
+def given_angle_sets():
+    cal = json.load(open(os.path.join(HERE, "calibration.json")))
+    return ["--set", "flow.angle_law=given", "--set", f"flow.dynamic_angle={cal['dynamic_angle_deg']:.6f}"]
+
+
 def run_continuum(exe, pid, exchange):
-    """exchange None: the case as it is (the default exchange). A refused exchange gives None."""
+    """exchange None: the case as it is (the default exchange); "given-angle": the case with the
+    calibration run's angle at every point. A refused exchange gives None."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     cmd = [exe, "--case", os.path.join(ROOT, "cases", f"matrix_{pid}.toml"), "--json", "--quiet", "--no-plots"]
-    out = subprocess.run(cmd + ([] if exchange is None else ["--set", f"flow.layer_exchange={exchange}"]),
-                         capture_output=True, text=True, cwd=tempfile.gettempdir())
-    if out.returncode == 2 and exchange is not None:
+    extra = [] if exchange is None else given_angle_sets() if exchange == "given-angle" else ["--set", f"flow.layer_exchange={exchange}"]
+    out = subprocess.run(cmd + extra, capture_output=True, text=True, cwd=tempfile.gettempdir())
+    if out.returncode == 2 and exchange in EXCHANGES:
         print(f"  {pid} {exchange}: refused: {out.stderr.strip().splitlines()[-1]}")
         return None
     out.check_returncode()
@@ -101,16 +112,16 @@ def main():
         row = {"id": pid, "mixture": p["mixture"], "role": p["role"], "rpm": float(p["rpm"]), "Fr": s["froude"],
                "fill": s["fill"], "boxes": s["boxes"], "IS_dem": IS, "IS_dem_se": se,
                "IS_dem_drift_per_rev": st["IS_drift_per_revolution"], "IS_dem_drift_se": st["IS_drift_se_per_revolution"],
-               "window_rev": "%.1f-%.1f" % tuple(st["window_revolutions"]),
+               "window_rev": "%.1f-%.1f" % tuple(st["window_revolutions"]), "plateau": st.get("plateau", False),
                "IS_dem_mser": ref["steady"]["IS"], "IS_dem_mser_se": ref["steady"]["IS_se"],
                "mser_window_rev": "%.1f-%.1f" % tuple(ref["steady"]["window_revolutions"]),
                "IS_dem_noise_free": math.sqrt(max(0.0, IS ** 2 - nz["binomial_variance"])) if nz else float("nan"),
                "IS_random_mixing": s["IS_random_mixing"], "ISn_dem": st["IS_normalized"],
                "theta_dem_deg": s["dynamic_angle"], "gdot_dem": s["layer_shear_rate"], "gdot_dem_se": s["layer_shear_rate_se"] if s["layer_shear_rate_se"] is not None else float("nan"),
                "delta_dem_m": s["layer_thickness"], "dem_cpu_s": ref["provenance"]["cpu_time_s"]}
-        for ex in EXCHANGES + [None]:
+        for ex in EXCHANGES + ["given-angle", None]:
             j = run_continuum(exe, pid, ex)
-            k = {"thin-layer": "thin", "mass-consistent": "mc", None: "def"}[ex]
+            k = {"thin-layer": "thin", "mass-consistent": "mc", "given-angle": "ga", None: "def"}[ex]
             if j is None:
                 for f in ("IS", "d", "z", "dn", "cpu", "Pe"):
                     row[f"{f}_{k}" + ("_s" if f == "cpu" else "")] = float("nan")
@@ -123,12 +134,16 @@ def main():
             row[f"dn_{k}"] = j["IS_steady_normalized"] - st["IS_normalized"]
             row[f"cpu_{k}_s"] = j["cpu_s"]
             row[f"Pe_{k}"] = j["regime"]["Peclet"]
+            if ex == "given-angle":
+                row["gdot_given_angle"] = j["regime"]["shear_rate_mid_1_per_s"]
+                continue
             row["gdot_model"] = j["regime"]["shear_rate_mid_1_per_s"]
             row["delta0_model_m"] = j["regime"]["delta0_m"]
+            row["theta_model_deg"] = j["regime"].get("dynamic_angle_deg", float("nan"))
         rows.append(row)
-        print(pid, "DEM %.4f +- %.4f  thin %.4f (%+.4f)  mc %.4f (%+.4f)  default (%s) %.4f" % (
-            IS, se, row["IS_thin"], row["d_thin"], row["IS_mc"], row["d_mc"], row["exchange_def"], row["IS_def"]),
-              flush=True)
+        print(pid, "DEM %.4f +- %.4f  thin %.4f (%+.4f)  mc %.4f (%+.4f)  default (%s) %.4f (%+.4f)  given angle %.4f (%+.4f)" % (
+            IS, se, row["IS_thin"], row["d_thin"], row["IS_mc"], row["d_mc"], row["exchange_def"], row["IS_def"],
+            row["d_def"], row["IS_ga"], row["d_ga"]), flush=True)
     if not rows:
         raise SystemExit("no DEM references yet")
     with open(os.path.join(HERE, "results.csv"), "w") as f:
@@ -141,19 +156,22 @@ def main():
 
 
 def write_md(rows):
-    lines = ["| point | mixture | RPM | Fr | fill | DEM IS ± SE (last 2 rev) | DEM drift /rev | DEM MSER plateau (window, rev) | DEM IS noise-free | continuum thin-layer | Δ | Δ/SE | ΔISn | continuum mass-consistent | Δ | Δ/SE | default exchange: IS, Δ | DEM CPU s | continuum CPU s (thin, mc) | θ DEM | γ̇ DEM / model (1/s) | δ DEM / δ0 model (mm) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| point | mixture | RPM | Fr | fill | DEM IS ± SE (window, rev) | DEM drift /rev | plateau | DEM MSER plateau (window, rev) | DEM IS noise-free | continuum thin-layer | Δ | Δ/SE | ΔISn | continuum mass-consistent | Δ | Δ/SE | **default (mu-of-I angle, default exchange): IS, Δ, Δ/SE** | given angle (session 5): IS, Δ | DEM CPU s | continuum CPU s (thin, mc) | θ DEM / model | γ̇ DEM / model / given-angle (1/s) | δ DEM / δ0 model (mm) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
             f"| {r['id']}{' (cal.)' if r['role'] == 'calibration' else ''} | {r['mixture']} | {r['rpm']:g} | {r['Fr']:.1e} | {r['fill']:.3f} | "
-            f"{r['IS_dem']:.4f} ± {r['IS_dem_se']:.4f} | {r['IS_dem_drift_per_rev']:+.4f} ± {r['IS_dem_drift_se']:.4f} | "
+            f"{r['IS_dem']:.4f} ± {r['IS_dem_se']:.4f} ({r['window_rev']}) | {r['IS_dem_drift_per_rev']:+.4f} ± {r['IS_dem_drift_se']:.4f} | "
+            f"{'yes' if r['plateau'] else 'no'} | "
             f"{r['IS_dem_mser']:.4f} ± {r['IS_dem_mser_se']:.4f} ({r['mser_window_rev']}) | "
             f"{r['IS_dem_noise_free']:.4f} | {r['IS_thin']:.4f} | {r['d_thin']:+.4f} | {r['z_thin']:+.1f} | {r['dn_thin']:+.4f} | "
-            f"{r['IS_mc']:.4f} | {r['d_mc']:+.4f} | {r['z_mc']:+.1f} | {r['exchange_def']}: {r['IS_def']:.4f}, {r['d_def']:+.4f} | "
+            f"{r['IS_mc']:.4f} | {r['d_mc']:+.4f} | {r['z_mc']:+.1f} | {r['exchange_def']}: {r['IS_def']:.4f}, {r['d_def']:+.4f}, {r['z_def']:+.1f} | "
+            f"{r['IS_ga']:.4f}, {r['d_ga']:+.4f} | "
             f"{r['dem_cpu_s']:.0f} | {r['cpu_thin_s']:.2f}, {r['cpu_mc_s']:.2f} | "
-            f"{r['theta_dem_deg']:.1f} | {r['gdot_dem']:.1f} ± {r['gdot_dem_se']:.1f} / {r['gdot_model']:.1f} | "
+            f"{r['theta_dem_deg']:.1f} / {r['theta_model_deg']:.1f} | {r['gdot_dem']:.1f} ± {r['gdot_dem_se']:.1f} / {r['gdot_model']:.1f} / {r['gdot_given_angle']:.1f} | "
             f"{1e3 * r['delta_dem_m']:.1f} / {1e3 * r['delta0_model_m']:.1f} |")
-    for k, name in (("thin", "thin-layer"), ("mc", "mass-consistent (where possible)"), ("def", "default exchange")):
+    for k, name in (("thin", "thin-layer (mu-of-I angle)"), ("mc", "mass-consistent where possible (mu-of-I angle)"),
+                    ("def", "default: mu-of-I angle, default exchange"), ("ga", "given angle (session 5), default exchange")):
         d = [abs(r[f"d_{k}"]) for r in rows if math.isfinite(r[f"d_{k}"])]
         lines.append("")
         lines.append(f"{name}: mean |Δ| = {sum(d) / len(d):.4f}, max |Δ| = {max(d):.4f}, "

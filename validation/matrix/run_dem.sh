@@ -2,40 +2,60 @@
 # Regenerates the DEM references of the regression matrix (issue 12 §2), one point at a time on
 # one thread, in the order of points.csv, and commits each reference as it finishes. A validation
 # run, not CI: ~1 h of one core at the time of writing (each reference records its CPU time).
-#   nice -n 10 validation/matrix/run_dem.sh [build/segflow] [--force] [--no-commit] [ID ...]
+#   nice -n 10 validation/matrix/run_dem.sh [build/segflow] [--force] [--extend] [--no-commit] [ID ...]
 # Skips points whose validation/matrix/dem/ID.json exists unless --force. points.csv is re-read
 # before every point, so a point's row can be edited while the queue runs.
+# --extend: a point whose stored reference has fewer revolutions than its points.csv row continues
+# from its checkpoint ($MATRIX_WORK/ID.ckpt.h5, --restart; the record of the first revolutions is
+# in the checkpoint, so the new reference holds the whole series) and records both runs' provenance
+# and their summed CPU time; without a checkpoint it reruns from the start.
+# The binary is copied into $MATRIX_WORK first, so a rebuild while the queue runs changes nothing.
 # Needs h5dump (Debian hdf5-tools) for validation/tumbler_dem/make_reference.py.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 exe=$root/build/segflow
-force=0; commit=1; only=()
+force=0; commit=1; extend=0; only=()
 for a in "$@"; do
   case $a in
     --force) force=1 ;;
     --no-commit) commit=0 ;;
+    --extend) extend=1 ;;
     */segflow) exe=$(readlink -f "$a") ;;
     *) only+=("$a") ;;
   esac
 done
 work=${MATRIX_WORK:-/tmp/segflow_matrix_dem}
 mkdir -p "$work" "$here/dem"
+sha=$(git -C "$root" rev-parse HEAD)
+cp "$exe" "$work/segflow.${sha:0:12}"
+exe=$work/segflow.${sha:0:12}
 ids=$(tail -n +2 "$here/points.csv" | cut -d, -f1)
 for id in $ids; do
   if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " =~ " $id " ]]; then continue; fi
   out=$here/dem/$id.json
-  if [ -e "$out" ] && [ $force = 0 ]; then continue; fi
   row=$(grep "^$id," "$here/points.csv")
   IFS=, read -r _ _ rpm _ n x r rho1 rho2 revs dt _ <<<"$row"
+  restart=()
+  if [ -e "$out" ] && [ $force = 0 ]; then
+    [ $extend = 1 ] || continue
+    have=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['dem_summary']['revolutions'])" "$out")
+    python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < float(sys.argv[2]) - 1e-6 else 1)" "$have" "$revs" || continue
+    if [ -e "$work/$id.ckpt.h5" ]; then
+      cp "$work/$id.ckpt.h5" "$work/$id.prev.ckpt.h5"
+      cp "$out" "$work/$id.prev.json"
+      restart=(--restart "$work/$id.prev.ckpt.h5")
+    fi
+  fi
   sets=(--set tumbler.rpm=$rpm --set tumbler.particles=$n --set tumbler.species2_fraction=$x
         --set species2.d_ratio=$r --set material.rho=$rho1 --set species2.rho=$rho2
         --set tumbler.revolutions=$revs --set dem.dt=$dt)
   cmd="OMP_NUM_THREADS=1 segflow dem --case cases/matrix_dem.toml --json --threads 1 --quiet ${sets[*]} --out $id.h5"
+  [ ${#restart[@]} = 0 ] || cmd="$cmd --restart $id.ckpt.h5 (the checkpoint of the run in continued_from)"
   echo "$(date -u +%FT%TZ) start $id: $cmd"
   start=$(date -u +%FT%TZ)
   if ! ( cd "$root" && OMP_NUM_THREADS=1 /usr/bin/time -f "%U %S" -o "$work/$id.time" \
-      "$exe" dem --case cases/matrix_dem.toml --json --threads 1 --quiet "${sets[@]}" \
+      "$exe" dem --case cases/matrix_dem.toml --json --threads 1 --quiet "${sets[@]}" "${restart[@]}" \
       --out "$work/$id.h5" --checkpoint "$work/$id.ckpt.h5" > "$work/$id.json" 2> "$work/$id.err" ); then
     echo "$(date -u +%FT%TZ) FAILED $id: $(tail -1 "$work/$id.err")"
     continue
@@ -43,8 +63,21 @@ for id in $ids; do
   end=$(date -u +%FT%TZ)
   cpu=$(awk '{print $1 + $2}' "$work/$id.time")
   python3 "$root/validation/tumbler_dem/make_reference.py" --json "$work/$id.json" --h5 "$work/$id.h5" \
-      --command "$cmd" --commit "$(git -C "$root" rev-parse HEAD)" --start "$start" --end "$end" \
+      --command "$cmd" --commit "$sha" --start "$start" --end "$end" \
       --cpu-seconds "$cpu" --case-file cases/matrix_dem.toml --out "$out.tmp"
+  if [ ${#restart[@]} != 0 ]; then  # the continuation: both runs' provenance, CPU summed
+    python3 - "$out.tmp" "$work/$id.prev.json" <<'PY'
+import json, sys
+new, old = (json.load(open(p)) for p in sys.argv[1:3])
+pv = new["provenance"]
+pv["continued_from"] = old["provenance"]
+pv["cpu_time_s_this_run"] = pv["cpu_time_s"]
+pv["cpu_time_s"] = pv["cpu_time_s"] + old["provenance"]["cpu_time_s"]
+json.dump(new, open(sys.argv[1], "w"), indent=1)
+open(sys.argv[1], "a").write("\n")
+PY
+    cpu=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['provenance']['cpu_time_s'])" "$out.tmp")
+  fi
   mv "$out.tmp" "$out"
   python3 "$here/late_window.py" "$id"   # dem/ID.steady.json: the last two revolutions (the matrix's DEM IS)
   echo "$(date -u +%FT%TZ) done $id: cpu $cpu s"
