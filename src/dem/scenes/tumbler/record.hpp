@@ -91,6 +91,9 @@ struct Record {
     last_frame = {{f[0], f[1], f[2]}, {f[3], f[4], f[5]}, {f[6], f[7], f[8]}};
     t_rot0 = r[0];
     done = static_cast<long>(r[1]);
+    // A checkpoint written before the phase averages existed has none: they start at the restart
+    // (validation/matrix/run_dem.sh --extend continues the session-5 matrix runs that way).
+    if (!st.count("phase")) return;
     try {
       phase->load(get("phase"));
     } catch (const std::invalid_argument&) {
