@@ -70,6 +70,15 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
     fill_.assign(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i) cell_list[fill_[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
+  packed_.resize(n);
+  packed_body_.resize(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::uint32_t j = cell_list[s];
+    packed_[s] = {x[j].x, x[j].y, x[j].z, r[j]};
+    packed_body_[s] = body[j];
+  }
+  const Packed* packed = packed_.data();
+  const std::int32_t* packed_body = packed_body_.data();
   // Unique neighbour cells of every cell (a periodic axis with < 3 cells would repeat some);
   // kept between builds while the grid stays the same.
   if (nc != grid_ || dom.periodic != grid_periodic_) {
@@ -133,14 +142,18 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
     for (std::size_t i = 0; i < n; ++i) {
       local.clear();
       const std::uint32_t c = cell_of[i];
+      const Vec3 xi = x[i];
+      const double ri = r[i];
+      const std::int32_t body_i = body[i];
       for (std::uint32_t q = nb_start[c]; q < nb_start[c + 1]; ++q) {
         const std::uint32_t cc = nb_cells[q];
         for (std::uint32_t s = cell_start[cc]; s < cell_start[cc + 1]; ++s) {
           const std::uint32_t j = cell_list[s];
-          if (j <= i || (body[i] != -1 && body[i] == body[j]))
+          if (j <= i || (body_i != -1 && body_i == packed_body[s]))
             continue;
-          const Vec3 d = min_image(dom, x[j] - x[i]);
-          const double rc = r[i] + r[j] + reach;
+          const Packed& q = packed[s];
+          const Vec3 d = min_image(dom, Vec3{q.x - xi.x, q.y - xi.y, q.z - xi.z});
+          const double rc = ri + q.r + reach;
           if (dot(d, d) < rc * rc) local.push_back(j);
         }
       }

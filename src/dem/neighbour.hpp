@@ -54,6 +54,13 @@ struct NeighbourList {
   std::vector<std::uint32_t> nb_start_, nb_cells_;
   // Scratch of build(), kept so that a rebuild in the steady state allocates nothing.
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_list_, fill_;
+  // Position, radius and body of each particle in cell order: the candidate scan of a build reads
+  // each neighbour cell as one contiguous run instead of gathering particles from all over x.
+  struct Packed {
+    double x, y, z, r;
+  };
+  std::vector<Packed> packed_;
+  std::vector<std::int32_t> packed_body_;
   std::vector<std::vector<std::uint32_t>> tpi_, tpj_, local_;  // per thread
 };
 
