@@ -46,6 +46,9 @@ void declare(Schema& s) {
   s.add(int_key("tumbler.phase_bins", 12, 1, 360,
                 "bins of the baffle angle over one revolution for the phase averages (one bin without a baffle)"));
   s.add(real_key("tumbler.settle_time", "s", 0.5, 0.0, 1e4, "settling at rest under gravity before rotating"));
+  s.add(string_key("tumbler.filling", std::string("lattice"), {"lattice", "poured"},
+                   "lattice: every particle on the loose filling lattice (at most ~fill 0.52); poured: batches of lattice "
+                   "sites above the settled bed, each settled for settle_time (tumbler/build.cpp)"));
   s.add(real_key("tumbler.revolutions", "-", 5.0, 0.0, 1e5, "revolutions to run after settling", true));
   s.add(int_key("tumbler.samples_per_revolution", 40, 4, 100000, "samples of IS, angle and layer per revolution"));
   s.add(real_key("tumbler.box_size", "d", 3.0, 0.5, 100.0, "side of the square IS boxes (continuum tumbler_boxes.hpp)"));

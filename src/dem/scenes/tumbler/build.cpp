@@ -70,36 +70,38 @@ std::vector<std::uint8_t> assign_species(const Case& c, const Spec& s, const std
 
 }  // namespace
 
-std::vector<Vec3> fill_sites(const Case& c, const Spec& sp) {
-  const double R = sp.R, dmax = sp.dmax, d = sp.d;
-  const std::size_t N = static_cast<std::size_t>(sp.N);
+namespace {
+
+// Sites of the loose body-centred lattice inside R - d_max/2 from height y0 up, at most `want`
+// (fewer when the drum is full). Along z only the same-layer spacing must stay >= s (the shifted
+// layers are then still >= d_max apart), so the thin slice is used.
+std::vector<Vec3> lattice_sites(const Spec& sp, double y0, std::size_t want) {
+  const double R = sp.R, dmax = sp.dmax;
   const double s = 1.08 * dmax;
   const double a_l = 2.0 * s / std::sqrt(3.0);
   const int nzl = std::max(1, static_cast<int>(std::floor(sp.Lz / s)));
   const double slz = sp.Lz / nzl;
   std::vector<Vec3> sites;
-  for (int l = 0; sites.size() < N; ++l) {
-    const double y = -R + 0.6 * dmax + 0.02 * d + l * 0.5 * a_l;
-    if (y > R - 0.6 * dmax)
-      c.fail("tumbler.particles", "too many particles for the drum: at most " + std::to_string(sites.size()) +
-                                      " fit the loose filling lattice (raise tumbler.radius or tumbler.depth)");
+  for (int l = 0; sites.size() < want; ++l) {
+    const double y = y0 + l * 0.5 * a_l;
+    if (y > R - 0.6 * dmax) break;
     const double sh = (l % 2) ? 0.5 : 0.0;
     const double half = std::sqrt(std::max(0.0, std::pow(R - 0.6 * dmax, 2) - y * y));
     const int nx = static_cast<int>(std::floor(2.0 * half / a_l));
-    for (int i = 0; i < nx + 1; ++i) {
+    for (int i = 0; i < nx + 1 && sites.size() < want; ++i) {
       const double x = -half + (i + sh + 0.25) * a_l;
       if (std::abs(x) > half) continue;
-      for (int k = 0; k < nzl; ++k) {
-        sites.push_back({x, y, (k + 0.5 + sh) * slz});
-        if (sites.size() == N) break;
-      }
-      if (sites.size() == N) break;
+      for (int k = 0; k < nzl && sites.size() < want; ++k) sites.push_back({x, y, (k + 0.5 + sh) * slz});
     }
   }
   return sites;
 }
 
-Drum build_drum(const Case& c, const Spec& s, Rng& rng, std::vector<std::string>& warnings) {
+double lattice_bottom(const Spec& s) { return -s.R + 0.6 * s.dmax + 0.02 * s.d; }
+
+// An engine with the drum's wall and the first x.size() bed particles, initialised.
+Drum drum_with(const Case& c, const Spec& s, const std::vector<Vec3>& x, const std::vector<double>& dia,
+               const std::vector<std::uint8_t>& sp, std::vector<std::string>& warnings) {
   Domain dom;
   dom.lo = {-s.R - 2.0 * s.d, -s.R - 2.0 * s.d, 0.0};
   dom.hi = {s.R + 2.0 * s.d, s.R + 2.0 * s.d, s.Lz};
@@ -110,16 +112,71 @@ Drum build_drum(const Case& c, const Spec& s, Rng& rng, std::vector<std::string>
   Drum dr;
   dr.eng = std::make_unique<Engine>(dom, std::vector<Material>{s.m1, s.m2, s.mw}, cfg);
   add_drum_wall(dr, c, s);
-  const std::vector<Vec3> sites = fill_sites(c, s);
-  std::vector<double> dia(s.N);
-  for (long q = 0; q < s.N; ++q) dia[q] = draw_diameter(rng, 1.0, s.p);
-  dr.sp = assign_species(c, s, dia, rng);
-  dr.ids.resize(s.N);
-  for (long q = 0; q < s.N; ++q)
-    dr.ids[q] = dr.eng->add_particle(sites[q], 0.5 * dia[q] * (dr.sp[q] ? s.d2 : s.d), dr.sp[q] ? 1 : 0);
+  dr.sp.assign(sp.begin(), sp.begin() + static_cast<long>(x.size()));
+  dr.ids.resize(x.size());
+  for (std::size_t q = 0; q < x.size(); ++q)
+    dr.ids[q] = dr.eng->add_particle(x[q], 0.5 * dia[q] * (sp[q] ? s.d2 : s.d), sp[q] ? 1 : 0);
   auto more = dr.eng->initialize();
   warnings.insert(warnings.end(), more.begin(), more.end());
   return dr;
+}
+
+// tumbler.filling = "poured": the lattice holds about fill 0.52 of the drum at most (582 sites at
+// R = 10 d, a 3 d slice), so the bed is poured in batches. Each batch takes the lattice sites from
+// one d_max above the highest settled particle; the drum so far settles at rest for
+// tumbler.settle_time, and the next batch goes above it; the last batch settles in the run's own
+// settling phase. Particles keep their order (batch by batch, bottom up): a restart rebuilds the
+// same ones and its checkpoint then sets their state. Fails naming tumbler.particles when no site
+// is left above the settled bed.
+std::vector<Vec3> poured_sites(const Case& c, const Spec& s, const std::vector<double>& dia,
+                               const std::vector<std::uint8_t>& sp) {
+  const std::size_t N = static_cast<std::size_t>(s.N);
+  std::vector<Vec3> x = lattice_sites(s, lattice_bottom(s), N);
+  for (int batch = 1; x.size() < N; ++batch) {
+    std::vector<std::string> ignored;  // the final drum reports the engine's warnings
+    Drum tmp = drum_with(c, s, x, dia, sp, ignored);
+    tmp.eng->run(std::lround(c.real("tumbler.settle_time") / tmp.eng->dt()));
+    double ymax = -s.R;
+    for (std::size_t q = 0; q < x.size(); ++q) {
+      x[q] = tmp.eng->positions()[tmp.ids[q]];
+      ymax = std::max(ymax, x[q].y);
+    }
+    const std::vector<Vec3> more = lattice_sites(s, ymax + s.dmax, N - x.size());
+    if (more.empty())
+      c.fail("tumbler.particles", "poured fill: after batch " + std::to_string(batch) + " no lattice site is left above the "
+                                      "settled bed; about " + std::to_string(x.size()) + " particles fit the drum");
+    x.insert(x.end(), more.begin(), more.end());
+  }
+  return x;
+}
+
+}  // namespace
+
+std::vector<Vec3> fill_sites(const Case& c, const Spec& sp) {
+  const std::size_t N = static_cast<std::size_t>(sp.N);
+  if (c.str("tumbler.filling") == "poured") {
+    // Checked before building: the solid volume must fit the drum at random close packing.
+    const double v = M_PI / 6.0 * std::pow(sp.dmax / (1.0 + sp.p), 3);  // the larger species' mean volume: a bound
+    const double room = 0.64 * M_PI * std::pow(sp.R - 0.5 * sp.dmax, 2) * sp.Lz;
+    if (static_cast<double>(N) * v > room)
+      c.fail("tumbler.particles", "poured fill: " + std::to_string(N) + " particles exceed the drum's volume at random close "
+                                      "packing (about " + std::to_string(static_cast<long>(room / v)) + ")");
+    return lattice_sites(sp, lattice_bottom(sp), N);  // the first batch
+  }
+  std::vector<Vec3> sites = lattice_sites(sp, lattice_bottom(sp), N);
+  if (sites.size() < N)
+    c.fail("tumbler.particles", "too many particles for the drum: at most " + std::to_string(sites.size()) +
+                                    " fit the loose filling lattice (raise tumbler.radius or tumbler.depth, or pour: "
+                                    "tumbler.filling = \"poured\")");
+  return sites;
+}
+
+Drum build_drum(const Case& c, const Spec& s, Rng& rng, std::vector<std::string>& warnings) {
+  std::vector<double> dia(s.N);
+  for (long q = 0; q < s.N; ++q) dia[q] = draw_diameter(rng, 1.0, s.p);
+  const std::vector<std::uint8_t> sp = assign_species(c, s, dia, rng);
+  const std::vector<Vec3> sites = c.str("tumbler.filling") == "poured" ? poured_sites(c, s, dia, sp) : fill_sites(c, s);
+  return drum_with(c, s, sites, dia, sp, warnings);
 }
 
 std::pair<double, double> settled_bed(const Drum& dr, const Spec& s) {

@@ -1,5 +1,5 @@
 // Scene tumbler: the built drum (the wall ring, the optional baffle, the analytic backstop, the
-// bed on its filling lattice) and the settled bed's solid fraction and fill.
+// bed on its filling lattice, or poured in settled batches) and the settled bed's solid fraction and fill.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -20,8 +20,9 @@ struct Drum {
   int grp = -1;
 };
 
-// Loose body-centred lattice inside R - d_max/2, bottom up. Along z only the same-layer spacing
-// must stay >= s (the shifted layers are then still >= d_max apart), so the thin slice is used.
+// Loose body-centred lattice inside R - d_max/2, bottom up (tumbler.filling = "lattice": every
+// particle, failing when they do not fit; "poured": the first batch, after checking that the
+// particles fit the drum at random close packing; build_drum pours the rest, build.cpp says how).
 std::vector<Vec3> fill_sites(const Case& c, const Spec& sp);
 
 // The drum with its wall and its bed, initialised (warnings: the engine's).
