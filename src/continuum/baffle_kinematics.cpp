@@ -111,21 +111,35 @@ bool BaffleKinematics::flow_at(double t, LayerFlow& out) const {
   const std::size_t nx = g_.cells_along();
   const auto& xf = g_.xi_faces();
   const auto& xc = g_.xi_centres();
-  std::vector<double> yp(nx + 1), ypc(nx);
+  std::vector<double> yp(nx + 1), ypc(nx), wf(nx + 1), wc(nx);
   bool any = false;
   for (std::size_t i = 0; i <= nx; ++i) any |= std::isfinite(yp[i] = inside_y(beta, xf[i] * L));
   for (std::size_t i = 0; i < nx; ++i) any |= std::isfinite(ypc[i] = inside_y(beta, xc[i] * L));
   if (!any) return false;
+  // Sub-column extent of the plate: where its tip ends inside the layer, or it grazes the surface,
+  // its effect at a face or centre is weighted by how far it reaches past that point (up to one
+  // column width) and how far below the surface it lies (up to one streamtube's thickness), so the
+  // flow is continuous in time as the plate cuts in and out (a jump costs CVODE a restart).
+  const Point tp = tip(beta);
+  const double dx = L * g_.xi_widths()[0];
+  const bool tip_in = std::abs(tp.x) < L && tp.y < 0.0 && tp.y > -g_.delta(tp.x / L);
+  auto weight = [&](double x, double y) {
+    const double reach = tip_in ? std::clamp(std::abs(x - tp.x) / dx, 0.0, 1.0) : 1.0;
+    const double below = std::clamp(-y / (g_.delta(x / L) / static_cast<double>(g_.cells_across())), 0.0, 1.0);
+    return reach * below;
+  };
+  for (std::size_t i = 0; i <= nx; ++i) wf[i] = std::isfinite(yp[i]) ? weight(xf[i] * L, yp[i]) : 0.0;
+  for (std::size_t i = 0; i < nx; ++i) wc[i] = std::isfinite(ypc[i]) ? weight(xc[i] * L, ypc[i]) : 0.0;
   // Vertex values: above the plate the uniform-shear profile between the plate and the
   // surface, below it the bottom value (the rigid pocket moves with the bed).
   std::vector<std::vector<double>> s = psi0_;
   for (std::size_t i = 0; i <= nx; ++i) {
     if (!std::isfinite(yp[i])) continue;
     const std::size_t m = s[i].size() - 1;
-    const double sb = s[i][m], y_p = yp[i];
+    const double sb = s[i][m], y_p = yp[i], w = wf[i];
     for (std::size_t v = 1; v < m; ++v) {
       const double y = y0_[i][v], e = (y - y_p) / y_p;
-      s[i][v] = y <= y_p ? sb : sb * (1.0 - e * e);
+      s[i][v] += w * ((y <= y_p ? sb : sb * (1.0 - e * e)) - s[i][v]);
     }
   }
   out.U.clear();
@@ -149,7 +163,8 @@ bool BaffleKinematics::flow_at(double t, LayerFlow& out) const {
     const double depth = std::max(-y_p, dl / static_cast<double>(g_.cells_across()));
     for (std::size_t j = 1; j < n; ++j) {
       const double yf = g_.streamline_y(xc[i], n - j);
-      out.shear[g_.vface(i, j)] = yf <= y_p ? 0.0 : (dl / depth) * (dl / depth);
+      const double full = yf <= y_p ? 0.0 : (dl / depth) * (dl / depth);
+      out.shear[g_.vface(i, j)] = 1.0 + wc[i] * (full - 1.0);
     }
   }
   return true;

@@ -4,7 +4,9 @@
 # inputs; the baffle's effect is the model's), the density pair (3 mm glass / steel) and the size
 # pair (3 mm / 2.25 mm glass). Writes validation/baffle/continuum/<run>.json (the run's JSON
 # summary) and then compare.md / compare.csv (compare.py) against the DEM's period-mean IS.
-# Usage (from the repository root): validation/baffle/continuum/run_continuum.sh [BUILD_DIR] [--set KEY=VALUE ...]
+# With BAFFLE=0 the same drum without its baffle (geometry tumbler, steady state by Newton) is run
+# instead, into <run>_nobaffle.json: what the baffle itself changes.
+# Usage (from the repository root): [BAFFLE=0] validation/baffle/continuum/run_continuum.sh [BUILD_DIR] [--set KEY=VALUE ...]
 set -euo pipefail
 build=${1:-build}
 shift || true
@@ -14,6 +16,14 @@ here=$(cd "$(dirname "$0")" && pwd)
 dem=$(dirname "$here")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+case_arg=tumbler_baffle
+suffix=
+if [ "${BAFFLE:-1}" = 0 ]; then  # the unbaffled tumbler: the same case less its baffle keys
+  src=$(realpath "$here/../../../cases/tumbler_baffle.toml")
+  grep -v -E '^(baffle_length|baffle_angle|periodic_tol|phase_bins) ' "$src" | sed 's/^kind = "tumbler_baffle"/kind = "tumbler"/' > "$tmp/tumbler_nobaffle.toml"
+  case_arg=$tmp/tumbler_nobaffle.toml
+  suffix=_nobaffle
+fi
 echo "uptime: $(uptime)"
 for f in "$dem"/density_rpm*.json "$dem"/size_rpm*.json; do
   run=$(basename "$f" .json)
@@ -26,9 +36,9 @@ PY
 )
   mix=()
   case $run in size_*) mix=(--set species2.d=0.00225 --set species2.rho=2500.0) ;; esac
-  /usr/bin/time -f "$run: wall %e s, cpu %U s" nice -n 10 "$seg" --case tumbler_baffle --quiet --json --no-plots \
+  /usr/bin/time -f "$run$suffix: wall %e s, cpu %U s" nice -n 10 "$seg" --case "$case_arg" --quiet --json --no-plots \
     --set flow.rpm="$rpm" --set geometry.fill="$fill" --set flow.dynamic_angle="$theta" --set flow.shear_rate="$gdot" \
-    "${mix[@]}" "${extra[@]}" --out "$tmp/$run.h5" > "$here/$run.json.part"
-  mv "$here/$run.json.part" "$here/$run.json"
+    "${mix[@]}" "${extra[@]}" --out "$tmp/$run.h5" > "$here/$run$suffix.json.part"
+  mv "$here/$run$suffix.json.part" "$here/$run$suffix.json"
 done
 python3 "$here/compare.py"
