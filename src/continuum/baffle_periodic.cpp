@@ -161,7 +161,10 @@ ContinuumResult run_periodic(ContinuumProblem& problem, const NumericsOptions& o
   r.IS_final = r.IS.back();
   r.IS_steady = s.IS_mean;
   r.IS_steady_normalized = s.IS_normalized_mean;
-  r.plateau = {true, r.t_final - T, r.t_final, s.IS_mean, 0.5 * (s.IS_max - s.IS_min), 0};
+  std::vector<double> sq(r.IS.size());
+  for (std::size_t k = 0; k < sq.size(); ++k) sq[k] = r.IS[k] * r.IS[k];
+  const double var = window_mean(r.t, sq, r.t_final - T, r.t_final) - s.IS_mean * s.IS_mean;
+  r.plateau = {true, r.t_final - T, r.t_final, s.IS_mean, std::sqrt(std::max(0.0, var)), 0};  // std over the revolution
   r.plateau_normalized = r.plateau;
   r.plateau_normalized.mean = s.IS_normalized_mean;
   r.stats = st.cvode;

@@ -172,9 +172,11 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
   std::ostringstream os;
   os << "segflow " << SEGFLOW_VERSION << ": " << L.geometry << ", closure '" << L.closure_name << "', diffusion '"
      << L.diffusion_name << "'\n";
-  os << "  steady IS            " << r.IS_steady << "  (normalised " << r.IS_steady_normalized;
-  if (r.newton.converged) os << ", exact steady state of the discrete equations)\n";
-  else os << ", std " << r.plateau.stddev << " over t = " << r.plateau.t_start << " .. " << r.plateau.t_end << " s)\n";
+  if (!r.periodic.on) {  // a periodic run's IS is the period summary below
+    os << "  steady IS            " << r.IS_steady << "  (normalised " << r.IS_steady_normalized;
+    if (r.newton.converged) os << ", exact steady state of the discrete equations)\n";
+    else os << ", std " << r.plateau.stddev << " over t = " << r.plateau.t_start << " .. " << r.plateau.t_end << " s)\n";
+  }
   if (std::isfinite(r.IS_error)) {
     os << "  discretisation error ~" << 100.0 * r.IS_error / r.IS_steady << " % of IS (Richardson, grids";
     for (const auto& g : r.grids) os << " " << g.resolution;
@@ -183,8 +185,8 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
   }
   if (r.periodic.on) {
     const PeriodicSummary& p = r.periodic;
-    os << "  periodic IS          period mean " << p.IS_mean << ", min " << p.IS_min << ", max " << p.IS_max
-       << " over the last revolution (T = " << p.period << " s)\n";
+    os << "  periodic IS          period mean " << p.IS_mean << " (normalised " << p.IS_normalized_mean << "), min " << p.IS_min
+       << ", max " << p.IS_max << ", std " << r.plateau.stddev << " over the last revolution (T = " << p.period << " s)\n";
     os << "  periodic state       " << (p.converged ? "reached" : "NOT reached") << " after " << p.periods
        << " revolutions (max|c(t + T) - c(t)| = " << p.change_per_period.back() << "); period-mean IS within 1 % from revolution "
        << p.periods_to_IS << "\n";
