@@ -86,6 +86,67 @@ void summarise_last_period(const std::vector<double>& t, const std::vector<doubl
   s.IS_phase_mean = used > 0 ? m / static_cast<double>(used) : NAN;
 }
 
+namespace {
+
+// numerics.* and the baffle's keys as options of the periodic solve; t_end > 0: a plain
+// integration over whole revolutions.
+PeriodicOptions periodic_options(const BaffledTumblerProblem& bp, const NumericsOptions& opt) {
+  PeriodicOptions po;
+  po.period = bp.period();
+  po.tol = bp.baffle().periodic_tol;
+  po.max_periods = bp.baffle().max_periods;
+  if (opt.t_end > 0.0) {
+    po.max_periods = std::max(1L, static_cast<long>(std::ceil(opt.t_end / po.period - 1e-9)));
+    po.tol = 0.0;
+  }
+  po.io.rtol = opt.rtol;
+  po.io.atol = opt.atol;
+  po.io.max_steps = opt.max_steps;
+  po.io.max_step = bp.max_step();
+  return po;
+}
+
+// The last revolution's statistics into the result (IS_steady = the period mean).
+void adopt_periodic(ContinuumResult& r, const PeriodicStats& st, const PeriodicOptions& po, const BaffledTumblerProblem& bp,
+                    const NumericsOptions& opt) {
+  const double T = po.period;
+  PeriodicSummary& s = r.periodic;
+  s.on = true;
+  s.converged = st.converged;
+  s.tol = po.tol;
+  s.periods = st.periods;
+  s.change_per_period = st.change;
+  s.periods_to_IS = periods_to_settle(s.IS_mean_per_period);
+  summarise_last_period(r.t, r.IS, T, bp.baffle().spec.angle0 / (2.0 * M_PI), bp.baffle().phase_bins, s);
+  s.IS_normalized_mean = window_mean(r.t, r.IS_normalized, r.t.back() - T, r.t.back());
+  r.steady_reached = st.converged;
+  r.t_steady = static_cast<double>(s.periods_to_IS - 1) * T;
+  r.t_final = r.t.back();
+  r.IS_final = r.IS.back();
+  r.IS_steady = s.IS_mean;
+  r.IS_steady_normalized = s.IS_normalized_mean;
+  std::vector<double> sq(r.IS.size());
+  for (std::size_t k = 0; k < sq.size(); ++k) sq[k] = r.IS[k] * r.IS[k];
+  const double var = window_mean(r.t, sq, r.t_final - T, r.t_final) - s.IS_mean * s.IS_mean;
+  r.plateau = {true, r.t_final - T, r.t_final, s.IS_mean, std::sqrt(std::max(0.0, var)), 0};  // std over the revolution
+  r.plateau_normalized = r.plateau;
+  r.plateau_normalized.mean = s.IS_normalized_mean;
+  r.stats = st.cvode;
+  std::ostringstream path;
+  path << "CVODE time integration to the periodic state, revolution by revolution: " << st.periods
+       << " revolutions, max|c(t + T) - c(t)| = " << st.change.back() << (st.converged ? " < " : " >= ")
+       << "numerics.periodic_tol = " << po.tol;
+  r.path = path.str();
+  if (!st.converged && opt.t_end <= 0.0) {
+    std::ostringstream w;
+    w << "periodic state not reached in numerics.max_periods = " << po.max_periods << " revolutions (last change "
+      << st.change.back() << "); the period IS is that of the last revolution";
+    r.warnings.push_back(w.str());
+  }
+}
+
+}  // namespace
+
 ContinuumResult run_periodic(ContinuumProblem& problem, const NumericsOptions& opt, bool progress_bar) {
   auto* bp = dynamic_cast<BaffledTumblerProblem*>(&problem);
   if (!bp || !(problem.period() > 0.0)) throw std::invalid_argument("run_periodic: not a periodic (baffled) drum");
@@ -95,21 +156,10 @@ ContinuumResult run_periodic(ContinuumProblem& problem, const NumericsOptions& o
   std::vector<double> c = problem.initial_state();
   problem.restart(c.data());
   const SparsityPattern stencil = sys.jacobian_pattern();
-  const double T = problem.period();
-  PeriodicOptions po;
-  po.period = T;
-  po.tol = bp->baffle().periodic_tol;
-  po.max_periods = bp->baffle().max_periods;
-  if (opt.t_end > 0.0) {  // a plain integration over whole revolutions
-    po.max_periods = std::max(1L, static_cast<long>(std::ceil(opt.t_end / T - 1e-9)));
-    po.tol = 0.0;
-  }
-  po.io.rtol = opt.rtol;
-  po.io.atol = opt.atol;
-  po.io.max_steps = opt.max_steps;
-  po.io.max_step = problem.max_step();
+  PeriodicOptions po = periodic_options(*bp, opt);
+  const double T = po.period;
   std::vector<double> work(sys.size());
-  po.io.projection = [&](double, double* y, double* corr) {
+  po.io.projection = [&](double, double* y, double* corr) {  // as the steady runner's (runner.cpp)
     work.assign(y, y + sys.size());
     const RepairReport rep = repair_bounds(work, sys.mass_weights(), stencil);
     if (rep.cells == 0) return false;
@@ -134,51 +184,17 @@ ContinuumResult run_periodic(ContinuumProblem& problem, const NumericsOptions& o
   };
   observe(0.0, c.data());
   ProgressBar bar(problem.name(), progress_bar);
-  PeriodicSummary& s = r.periodic;
   auto period_done = [&](long n, const double*) {
-    s.IS_mean_per_period.push_back(window_mean(r.t, r.IS, static_cast<double>(n - 1) * T, static_cast<double>(n) * T));
+    auto& means = r.periodic.IS_mean_per_period;
+    means.push_back(window_mean(r.t, r.IS, static_cast<double>(n - 1) * T, static_cast<double>(n) * T));
     std::ostringstream d;
-    d << "revolution " << n << ", IS = " << s.IS_mean_per_period.back();
+    d << "revolution " << n << ", IS = " << means.back();
     bar.update(std::min(1.0, static_cast<double>(n) / static_cast<double>(po.max_periods)), d.str());
   };
   const PeriodicStats st = integrate_to_periodic(sys, c, po, observe, period_done);
   bar.finish();
-
-  s.on = true;
-  s.converged = st.converged;
-  s.tol = po.tol;
-  s.periods = st.periods;
-  s.change_per_period = st.change;
-  s.periods_to_IS = periods_to_settle(s.IS_mean_per_period);
-  const double phase0 = bp->baffle().spec.angle0 / (2.0 * M_PI);
-  summarise_last_period(r.t, r.IS, T, phase0, bp->baffle().phase_bins, s);
-  s.IS_normalized_mean = window_mean(r.t, r.IS_normalized, r.t.back() - T, r.t.back());
-
-  r.steady_reached = st.converged;
-  r.t_steady = static_cast<double>(s.periods_to_IS - 1) * T;
-  r.t_final = r.t.back();
   r.c_final = c;
-  r.IS_final = r.IS.back();
-  r.IS_steady = s.IS_mean;
-  r.IS_steady_normalized = s.IS_normalized_mean;
-  std::vector<double> sq(r.IS.size());
-  for (std::size_t k = 0; k < sq.size(); ++k) sq[k] = r.IS[k] * r.IS[k];
-  const double var = window_mean(r.t, sq, r.t_final - T, r.t_final) - s.IS_mean * s.IS_mean;
-  r.plateau = {true, r.t_final - T, r.t_final, s.IS_mean, std::sqrt(std::max(0.0, var)), 0};  // std over the revolution
-  r.plateau_normalized = r.plateau;
-  r.plateau_normalized.mean = s.IS_normalized_mean;
-  r.stats = st.cvode;
-  std::ostringstream path;
-  path << "CVODE time integration to the periodic state, revolution by revolution: " << st.periods
-       << " revolutions, max|c(t + T) - c(t)| = " << st.change.back() << (st.converged ? " < " : " >= ")
-       << "numerics.periodic_tol = " << po.tol;
-  r.path = path.str();
-  if (!st.converged && opt.t_end <= 0.0) {
-    std::ostringstream w;
-    w << "periodic state not reached in numerics.max_periods = " << po.max_periods << " revolutions (last change "
-      << st.change.back() << "); the period IS is that of the last revolution";
-    r.warnings.push_back(w.str());
-  }
+  adopt_periodic(r, st, po, *bp, opt);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
