@@ -9,6 +9,8 @@
 #include "measure/intensity.hpp"
 #include "shear_cell_fixture.hpp"
 #include "time/delay_mode.hpp"
+#include "time/delay_spectrum.hpp"
+#include "time/kinsol_steady.hpp"
 #include "time/klu_ordering.hpp"
 
 using namespace segflow;
@@ -148,6 +150,58 @@ TEST(DelayMode, ScalarDelayEquationAndAMatrixWithoutDelay) {
   const DecayMode e = slowest_decay([&](double) -> FvSystem& { return t; }, {0.0, 0.0, 0.0}, 0.5);
   ASSERT_TRUE(e.found) << e.message;
   EXPECT_NEAR(e.sigma, 2.0 - std::sqrt(2.0), 1e-7);
+}
+
+TEST(DelaySpectrum, ComplexRootOfTheDelayedNegativeFeedbackAndARealRoot) {
+  // x' = -x(t - 1): modes lambda e^lambda = -1, the rightmost pair lambda = W0(-1) (Lambert W),
+  // -0.318131505204764 +- 1.337235701430689 i. The FD Jacobian of a linear rhs is exact to
+  // round-off, hence 1e-8. Then the real root of ScalarDelay's sigma = a - b e^{sigma tau}
+  // (bisection) is found as lambda = -sigma from a complex start.
+  ScalarDelay s;
+  s.a = 0.0, s.b = -1.0, s.tau = 1.0;
+  auto at = [&](double sigma) -> FvSystem& {
+    s.gain = std::exp(sigma * s.tau);
+    return s;
+  };
+  const DelaySystem d = linear_delay_system(at, {0.3, 0.0}, {{0, s.tau}});
+  const ComplexMode m = delay_mode_near(d, {-0.5, 1.0});
+  ASSERT_TRUE(m.found) << m.message;
+  EXPECT_NEAR(m.lambda.real(), -0.318131505204764, 1e-8) << m.message;
+  EXPECT_NEAR(m.lambda.imag(), 1.337235701430689, 1e-8) << m.message;
+  s.a = 1.0, s.b = 0.2;
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 100; ++k) ((0.5 * (lo + hi) - s.a + s.b * std::exp(0.5 * (lo + hi) * s.tau)) < 0 ? lo : hi) = 0.5 * (lo + hi);
+  const ComplexMode r = delay_mode_near(linear_delay_system(at, {0.3, 0.0}, {{0, s.tau}}), {-0.5, 0.2});
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_NEAR(r.lambda.real(), -lo, 1e-8) << r.message;
+  EXPECT_NEAR(r.lambda.imag(), 0.0, 1e-8) << r.message;
+}
+
+TEST(KinsolSteady, NewtonKrylovWithAStaleLuReachesTheDirectRoot) {
+  // Shear cell, Pe = 20, 200 cells, from the uniform state: exact Newton (LU every iteration)
+  // and GMRES preconditioned by the LU of the first iteration's Jacobian (refreshed every 10)
+  // reach the same root to the solve's tolerance; the Krylov solve factors at most once per 10
+  // iterations and does iterate in GMRES.
+  auto L = fixture::shear_case(1e-3, 6.75e-6, 200, 0.3);
+  ContinuumProblem& P = *L->problem;
+  FvSystem& G = *P.steady_system();
+  const auto& w = P.system().mass_weights();
+  SteadyOptions direct;
+  direct.ftol = 1e-10;
+  SteadyOptions krylov = direct;
+  krylov.krylov = true;
+  krylov.setup_every = 10;
+  std::vector<double> a = P.initial_state(), b = a;
+  const SteadyStats sa = solve_steady(G, w, P.initial_mass(), P.conserved_row(), P.relaxation_rate(), a, direct);
+  const SteadyStats sb = solve_steady(G, w, P.initial_mass(), P.conserved_row(), P.relaxation_rate(), b, krylov);
+  ASSERT_TRUE(sa.converged) << sa.summary();
+  ASSERT_TRUE(sb.converged) << sb.summary();
+  double diff = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff = std::max(diff, std::abs(a[i] - b[i]));
+  EXPECT_LT(diff, 1e-8) << sa.summary() << "\n" << sb.summary();
+  EXPECT_LE(sb.jac_evals, (sb.iters + 9) / 10) << sb.summary();
+  EXPECT_GT(sb.krylov_iters, 0) << sb.summary();
+  EXPECT_EQ(sa.jac_evals, sa.iters) << sa.summary();
 }
 
 TEST(KluOrdering, MetisSolvesAndLeavesLessFillThanTheNaturalOrderOnAGridLaplacian) {

@@ -47,6 +47,10 @@ Schema continuum_schema(const std::string& geometry, const std::string& closure,
                    "Newton path: integrate (the time integration from the initial state, on the companion grid with grid "
                    "sequencing, gives t_steady, the time after which IS stays within 1 % of its steady value) or none (no "
                    "time integration: Newton from the initial state; t_steady is not reported; the default of a sweep)"));
+  s.add(bool_key("numerics.newton_krylov", true,
+                 "Newton from a guess (the finer grids, a sweep's neighbour, numerics.t_steady = none) first tries "
+                 "Newton-Krylov: GMRES preconditioned by a KLU factorisation refreshed every 10 iterations (false: "
+                 "exact Newton, one factorisation per iteration)"));
   s.add_table_doc("initial", "Initial state.");
   s.add(string_key("initial.state", std::string("mixed"), {"mixed", "segregated", "inverted"},
                    "mixed: c = c0 everywhere; segregated: species 1 on top; inverted: species 1 at the bottom"));
@@ -95,6 +99,7 @@ std::unique_ptr<LoadedCase> load_continuum_case(RawCase raw, const std::vector<O
   L.numerics.grid_sequencing = c.boolean("numerics.grid_sequencing");
   L.numerics.accuracy = c.real("numerics.accuracy");
   L.numerics.t_steady = c.str("numerics.t_steady") == "integrate";
+  L.numerics.newton_krylov = c.boolean("numerics.newton_krylov");
   ProblemInputs in;
   in.c = &L.resolved;
   in.mixture = &L.mixture;

@@ -77,7 +77,7 @@ void adopt_root(ContinuumResult& r, ContinuumProblem& target, const std::vector<
 std::string sequence_path(const ContinuumResult& r, const std::string& companion_path) {
   std::ostringstream os;
   os << "grid sequencing: companion grid " << r.grids.front().resolution << " (" << companion_path
-     << "; gives t_steady and IS(t))";
+     << (r.t_steady_resolution > 0 ? "; gives t_steady and IS(t))" : ")");
   for (std::size_t k = 1; k < r.grids.size(); ++k)
     os << " -> grid " << r.grids[k].resolution << ": " << r.grids[k].how << " (" << r.grids[k].newton_iters << " iterations)";
   return os.str();

@@ -46,6 +46,9 @@ class ContinuumProblem {
   // Jacobian at c is that linearisation (a delay tau becomes the gain e^{sigma tau} on the
   // departure from c). Default: the system itself (no memory). Valid until the next call.
   virtual FvSystem& mode_system(double /*sigma*/, const double* /*c*/) { return system(); }
+  // The states whose delayed values the system reads, each with its delay (s): mode_system's
+  // gain e^{sigma tau} acts on exactly these columns (time/delay_spectrum.hpp). Empty: no memory.
+  virtual std::vector<std::pair<std::size_t, double>> delay_columns() const { return {}; }
   // From now on, observe c at time t as a state held for all time (for the writers).
   virtual void adopt_steady_state(double /*t*/, const double* /*c*/) {}
   // CVODE warm-up before the Newton solve, s: long enough for the transient to have the shape of

@@ -35,6 +35,12 @@ constexpr long kPseudoSteps = 5000;
 // From a prolonged or neighbouring root, Newton that has not converged in this many iterations
 // is cycling on the limiters' kinks (measured: 8-25 when it converges), so the next rung starts.
 constexpr long kGuessIters = 40;
+// From a guess, Newton-Krylov is tried first: GMRES with J v by differences of G, preconditioned
+// by the KLU LU of the Jacobian refreshed every kKrylovSetupEvery iterations (as good as exact
+// Newton per iteration, one factorisation per solve; measured 0.170 -> 0.088 s CPU at 56 tubes,
+// 1.29 -> 0.57 s at 112, validation/tumbler/NOTES.md). Where it fails (high Peclet numbers: limiter
+// kinks) the direct rungs follow unchanged.
+constexpr long kKrylovSetupEvery = 10;
 
 // First time after which IS(t) stays within kSettleFraction of IS_steady (over the recorded series);
 // negative if the last sample is still outside.
@@ -433,14 +439,18 @@ bool newton_from_guess(ContinuumProblem& p, const NumericsOptions& opt, std::vec
   so.ftol = 0.1 * opt.steady_tol;
   const std::vector<double> guess = c;
   long iters = 0;
-  auto attempt = [&](long setup_every, long max_iters = kGuessIters) {
-    so.setup_every = setup_every;
+  auto attempt = [&](long setup_every, long max_iters = kGuessIters, bool krylov = false) {
+    so.krylov = krylov;
+    so.setup_every = krylov ? kKrylovSetupEvery : setup_every;
     so.max_iters = max_iters;
     stats = checked_newton(p, *steady, stencil, c, so);
     iters += stats.iters;
     stats.iters = iters;
     return stats.converged;
   };
+  how = "KINSOL Newton-Krylov";
+  if (opt.newton_krylov && attempt(1, kGuessIters, true)) return true;
+  c = guess;
   how = "KINSOL exact Newton";
   if (attempt(1)) return true;
   c = guess;  // limiter kinks: a Jacobian frozen over a few iterations often does not cycle

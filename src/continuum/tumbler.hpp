@@ -75,6 +75,11 @@ class TumblerProblem : public ContinuumProblem, public FvSystem {
   }
   void adopt_steady_state(double t, const double* c) override { bed_.hold(t, outflows(c)); }
   FvSystem& mode_system(double sigma, const double* c) override;
+  std::vector<std::pair<std::size_t, double>> delay_columns() const override {
+    std::vector<std::pair<std::size_t, double>> d;
+    for (std::size_t k = 0; k < grid_.bands(); ++k) d.emplace_back(grid_.outflow_cell(k), grid_.band_transit()[k]);
+    return d;
+  }
   nlohmann::json regime() const override;
   std::vector<std::string> warnings() const override { return warnings_; }
   std::vector<std::string> closure_terms() const override { return closure_->terms(); }

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_klu.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "core/error.hpp"
@@ -19,7 +20,9 @@ namespace segflow {
 std::string SteadyStats::summary() const {
   std::ostringstream os;
   os << "Newton iters " << iters << ", residual evals " << residual_evals << " (+" << residual_evals_jacobian
-     << " for the Jacobian), Jacobian evals " << jac_evals << ", line-search backtracks " << backtracks
+     << " for the Jacobian), Jacobian evals " << jac_evals;
+  if (krylov_iters > 0) os << ", GMRES iters " << krylov_iters;
+  os << ", line-search backtracks " << backtracks
      << ", final max|G|/rate " << residual_norm << " (" << message << ")";
   return os.str();
 }
@@ -77,30 +80,56 @@ struct Problem {
     }
   }
 
+  // The coloured FD Jacobian of the scaled G at c, with the conservation row, into J.
+  void fill_jacobian(const double* c, SUNMatrix J) {
+    sys->rhs(0.0, c, g.data());
+    jac->evaluate(*sys, 0.0, c, g.data(), values.data());
+    jac_rhs += jac->colours();
+    const SparsityPattern& P = full;
+    sunindextype* colptr = SUNSparseMatrix_IndexPointers(J);
+    sunindextype* rowval = SUNSparseMatrix_IndexValues(J);
+    double* v = SUNSparseMatrix_Data(J);
+    for (std::size_t j = 0; j <= P.n; ++j) colptr[j] = P.col_ptr[j];
+    for (std::size_t k = 0; k < P.nnz(); ++k) {
+      rowval[k] = P.row_idx[k];
+      v[k] = 0.0;
+    }
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (base_to_full[k] >= 0) v[base_to_full[k]] = values[k] / rate;
+    for (std::size_t j = 0; j < P.n; ++j) v[row_entry[j]] = (*w)[j] / wsum;
+  }
+
   static int jac_cb(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector) {
     auto* self = static_cast<Problem*>(data);
     try {
-      const double* c = N_VGetArrayPointer(u);
-      self->sys->rhs(0.0, c, self->g.data());
-      self->jac->evaluate(*self->sys, 0.0, c, self->g.data(), self->values.data());
-      self->jac_rhs += self->jac->colours();
-      const SparsityPattern& P = self->full;
-      sunindextype* colptr = SUNSparseMatrix_IndexPointers(J);
-      sunindextype* rowval = SUNSparseMatrix_IndexValues(J);
-      double* v = SUNSparseMatrix_Data(J);
-      for (std::size_t j = 0; j <= P.n; ++j) colptr[j] = P.col_ptr[j];
-      for (std::size_t k = 0; k < P.nnz(); ++k) {
-        rowval[k] = P.row_idx[k];
-        v[k] = 0.0;
-      }
-      for (std::size_t k = 0; k < self->values.size(); ++k)
-        if (self->base_to_full[k] >= 0) v[self->base_to_full[k]] = self->values[k] / self->rate;
-      for (std::size_t j = 0; j < P.n; ++j) v[self->row_entry[j]] = (*self->w)[j] / self->wsum;
+      self->fill_jacobian(N_VGetArrayPointer(u), J);
       return 0;
     } catch (...) {
       self->saved = std::current_exception();
       return -1;
     }
+  }
+
+  // Newton-Krylov preconditioner: P = the KLU factorisation of the Jacobian at the latest setup.
+  SUNMatrix pmat = nullptr;
+  SUNLinearSolver pklu = nullptr;
+  long prec_setups = 0;
+
+  static int psetup_cb(N_Vector u, N_Vector, N_Vector, N_Vector, void* data) {
+    auto* self = static_cast<Problem*>(data);
+    try {
+      self->fill_jacobian(N_VGetArrayPointer(u), self->pmat);
+      ++self->prec_setups;
+      return SUNLinSolSetup(self->pklu, self->pmat) == SUNLS_SUCCESS ? 0 : 1;
+    } catch (...) {
+      self->saved = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int psolve_cb(N_Vector, N_Vector, N_Vector, N_Vector, N_Vector v, void* data) {
+    auto* self = static_cast<Problem*>(data);
+    return SUNLinSolSolve(self->pklu, self->pmat, v, v, 0.0) == SUNLS_SUCCESS ? 0 : 1;
   }
 
   static void err_cb(int code, const char* module, const char* function, char* msg, void* data) {
@@ -164,13 +193,23 @@ SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights,
   N_VConst(1.0, scale.get());
   MatrixPtr A(SUNSparseMatrix(nn, nn, static_cast<sunindextype>(p.full.nnz()), CSC_MAT, raw_ctx));
   SolverPtr LS = sundials::klu_solver(u.get(), A.get(), raw_ctx);
+  SolverPtr gmres;
   KinsolPtr mem(KINCreate(raw_ctx));
   void* km = mem.get();
   check(KINSetErrHandlerFn(km, &Problem::err_cb, &p), "KINSetErrHandlerFn");
   check(KINInit(km, &Problem::func_cb, u.get()), "KINInit");
   check(KINSetUserData(km, &p), "KINSetUserData");
-  check(KINSetLinearSolver(km, LS.get(), A.get()), "KINSetLinearSolver");
-  check(KINSetJacFn(km, &Problem::jac_cb), "KINSetJacFn");
+  if (opt.krylov) {
+    gmres.reset(SUNLinSol_SPGMR(u.get(), SUN_PREC_RIGHT, opt.krylov_dim, raw_ctx));
+    if (!gmres) throw NumericalError("cannot create the GMRES solver");
+    p.pmat = A.get();
+    p.pklu = LS.get();
+    check(KINSetLinearSolver(km, gmres.get(), nullptr), "KINSetLinearSolver");
+    check(KINSetPreconditioner(km, &Problem::psetup_cb, &Problem::psolve_cb), "KINSetPreconditioner");
+  } else {
+    check(KINSetLinearSolver(km, LS.get(), A.get()), "KINSetLinearSolver");
+    check(KINSetJacFn(km, &Problem::jac_cb), "KINSetJacFn");
+  }
   check(KINSetFuncNormTol(km, opt.ftol), "KINSetFuncNormTol");
   check(KINSetScaledStepTol(km, opt.step_tol), "KINSetScaledStepTol");
   check(KINSetNumMaxIters(km, opt.max_iters), "KINSetNumMaxIters");
@@ -182,7 +221,12 @@ SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights,
   if (p.saved) std::rethrow_exception(p.saved);
   KINGetNumNonlinSolvIters(km, &s.iters);
   KINGetNumFuncEvals(km, &s.residual_evals);
-  KINGetNumJacEvals(km, &s.jac_evals);
+  if (opt.krylov) {
+    s.jac_evals = p.prec_setups;
+    KINGetNumLinIters(km, &s.krylov_iters);
+  } else {
+    KINGetNumJacEvals(km, &s.jac_evals);
+  }
   KINGetNumBacktrackOps(km, &s.backtracks);
   KINGetFuncNorm(km, &s.residual_norm);
   s.residual_evals_jacobian = p.jac_rhs;

@@ -20,12 +20,17 @@ struct SteadyOptions {
   double step_tol = 1e-14;   // smallest scaled Newton step before KINSOL gives up
   long max_iters = 200;
   long setup_every = 1;      // Jacobian + factorisation every this many iterations (1: exact Newton)
+  // Newton-Krylov: GMRES on J dx = -G (J v by a difference of G), right-preconditioned by the KLU
+  // factorisation of the coloured Jacobian, which is refreshed only every setup_every iterations.
+  bool krylov = false;
+  int krylov_dim = 30;       // GMRES subspace (no restarts)
 };
 
 struct SteadyStats {
   bool attempted = false;
   bool converged = false;
   long iters = 0, residual_evals = 0, residual_evals_jacobian = 0, jac_evals = 0, backtracks = 0;
+  long krylov_iters = 0;       // GMRES iterations (Newton-Krylov)
   double residual_norm = 0.0;  // final max_i |G_i| / rate (mass row: relative mass error)
   std::string message;         // KINSOL's verdict
   std::string summary() const;

@@ -9,7 +9,9 @@
 // Writes <out>.csv and <out>.png (CPU time against relative IS error, log-log, default marked).
 // Run: ./build/validation/tumbler/speed_accuracy_tumbler validation/tumbler/speed_accuracy [repeats] [main]
 // (`main`: part 1 alone, nothing written; `one key=value ...`: one configuration, repeats times;
-// `decay key=value ...`: the slowest real mode of the linearised delay system against IS(t))
+// `decay key=value ...`: the slowest real and complex modes of the linearised delay system against
+// IS(t); `ab setsA... / setsB...`: A and B alternated, repeats times each (a set env:NAME=VALUE
+// sets an environment variable for that run); `series key=value ...`: the IS(t) series behind t_steady)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -26,6 +28,8 @@
 #include "io/png_image.hpp"
 #include "measure/intensity.hpp"
 #include "time/delay_mode.hpp"
+#include "time/delay_spectrum.hpp"
+#include <complex>
 
 using namespace segflow;
 
@@ -48,12 +52,23 @@ const char* kShearCell =
     "[geometry]\nkind = \"shear_cell\"\nheight = 0.135\n[closure]\nmodel = \"constant\"\nw_s = 0.001\n"
     "[diffusion]\nmodel = \"constant\"\nD = 6.75e-6\n[mixture]\nc0 = 0.3\n[output]\nboxes = 20\n";
 
-// The slowest real mode of the delay system linearised at the root (time/delay_mode.hpp), and
-// the rate at which IS(t) approaches its steady value over the second half of the series.
+// The slowest real mode of the delay system linearised at the root (time/delay_mode.hpp), its
+// complex modes from starts spread over the circulation frequencies (time/delay_spectrum.hpp),
+// and the rate at which IS(t) approaches its steady value over the second half of the series.
 void decay_of(Run& x, ContinuumProblem& P, const ContinuumResult& r) {
   const DecayMode m = slowest_decay([&](double s) -> FvSystem& { return P.mode_system(s, r.c_final.data()); }, r.c_final,
                                     P.relaxation_rate());
   x.decay_message = m.message;
+  const DelaySystem ds = linear_delay_system([&](double s) -> FvSystem& { return P.mode_system(s, r.c_final.data()); },
+                                             r.c_final, P.delay_columns());
+  double tau_mean = 0.0;
+  for (const auto& [col, tau] : P.delay_columns()) tau_mean += tau / static_cast<double>(P.delay_columns().size());
+  for (double re : {-0.5, -1.5})
+    for (double m : {0.0, 0.5, 1.0, 1.5, 2.0, 3.0}) {
+      const std::complex<double> l0(re * P.relaxation_rate(), 2.0 * M_PI * m / (tau_mean * 1.2));
+      const ComplexMode cm = delay_mode_near(ds, l0);
+      std::printf("  start %.3f%+.3fi: %s\n", l0.real(), l0.imag(), cm.message.c_str());
+    }
   const std::size_t n = r.t.size(), k0 = n / 2;
   const double d0 = std::abs(r.IS[k0] - r.IS_steady), d1 = std::abs(r.IS[n - 1] - r.IS_steady);
   x.decay = n > 4 && d0 > 0 && d1 > 0 ? std::log(d0 / d1) / (r.t[n - 1] - r.t[k0]) : NAN;
@@ -118,6 +133,54 @@ int main(int argc, char** argv) {
     }
     std::printf("CPU %s  wall %s  IS %.10f  t_steady %.4f  grid %zu\n%s\n", stats(cpu).c_str(), stats(wall).c_str(), x.IS,
                 x.t_steady, x.grid, x.path.c_str());
+    return 0;
+  }
+  if (argc > 3 && std::string(argv[3]) == "ab") {  // A/B alternated in one process: `ab setsA... / setsB...`
+    std::vector<std::string> sa, sb;
+    bool second = false;
+    for (int k = 4; k < argc; ++k) {
+      const std::string a = argv[k];
+      if (a == "/") second = true;
+      else (second ? sb : sa).push_back(a);
+    }
+    // A set "env:NAME=VALUE" sets an environment variable for that run (experiments).
+    auto run_with = [&](const std::vector<std::string>& sets) {
+      std::vector<std::string> plain, names;
+      for (const auto& x : sets)
+        if (x.rfind("env:", 0) == 0) {
+          const auto eq = x.find('=');
+          names.push_back(x.substr(4, eq - 4));
+          setenv(names.back().c_str(), x.substr(eq + 1).c_str(), 1);
+        } else {
+          plain.push_back(x);
+        }
+      Run r = run("tumbler", plain);
+      for (const auto& n : names) unsetenv(n.c_str());
+      return r;
+    };
+    std::vector<double> ca, wa, cb, wb, ratio;
+    Run a, b;
+    for (int k = 0; k < repeats; ++k) {
+      a = run_with(sa);
+      b = run_with(sb);
+      ca.push_back(a.cpu), wa.push_back(a.wall), cb.push_back(b.cpu), wb.push_back(b.wall), ratio.push_back(b.cpu / a.cpu);
+    }
+    std::printf("A CPU %s  wall %s  IS %.10f  t_steady %.4f  grid %zu\n  %s\n", stats(ca).c_str(), stats(wa).c_str(), a.IS,
+                a.t_steady, a.grid, a.path.c_str());
+    std::printf("B CPU %s  wall %s  IS %.10f  t_steady %.4f  grid %zu\n  %s\n", stats(cb).c_str(), stats(wb).c_str(), b.IS,
+                b.t_steady, b.grid, b.path.c_str());
+    std::printf("CPU ratio B/A %s; |IS_B - IS_A| %.2g\n", stats(ratio).c_str(), std::abs(b.IS - a.IS));
+    return 0;
+  }
+  if (argc > 3 && std::string(argv[3]) == "series") {  // the IS(t) series behind t_steady, one line per sample
+    std::vector<std::string> sets(argv + 4, argv + argc);
+    std::vector<Override> o;
+    for (const auto& s : sets) o.push_back(parse_override(s));
+    auto L = load_continuum_case(RawCase::from_file(resolve_case_path("tumbler")), o);
+    const ContinuumResult r = run_continuum_case(*L);
+    std::printf("# IS_steady %.10f t_steady %.4f grid %zu series grid %zu\n", r.IS_steady, r.t_steady,
+                L->problem->resolution(), r.t_steady_resolution);
+    for (std::size_t k = 0; k < r.t.size(); ++k) std::printf("%.6f %.10f\n", r.t[k], r.IS[k]);
     return 0;
   }
   if (argc > 3 && std::string(argv[3]) == "decay") {  // the linearised decay against IS(t), on the case's grid
