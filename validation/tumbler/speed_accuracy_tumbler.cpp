@@ -2,8 +2,8 @@
 //  1. A/B alternation on the main job (cases/tumbler.toml, rheology): A = the old path
 //     (numerics.grid_sequencing = false: one-revolution warm-up on the case's grid), B = the
 //     default (grid sequencing); CPU and wall of run_continuum alone, min/median/max.
-//  2. Cost against IS error: the tumbler on grids M = 14 .. 112 (B) and 14 .. 56 (A), and with
-//     numerics.accuracy; the shear cell (constant closure, exact logistic profile, Pe = 20) on
+//  2. Cost against IS error: the tumbler on grids M = 14 .. 112 (B) and 14 .. 56 (A), with
+//     numerics.accuracy, and without t_steady (C: numerics.t_steady = none, M = 14 .. 224); the shear cell (constant closure, exact logistic profile, Pe = 20) on
 //     25 .. 800 cells. Errors against the tumbler's three-grid extrapolation (28/56/112) and the
 //     shear cell's exact IS.
 // Writes <out>.csv and <out>.png (CPU time against relative IS error, log-log, default marked).
@@ -214,6 +214,8 @@ int main(int argc, char** argv) {
   for (int M : {14, 28, 56})
     tumbler_runs.push_back({"A grid " + std::to_string(M), {"numerics.cells_across=" + std::to_string(M), "numerics.grid_sequencing=false"}});
   for (const char* acc : {"0.01", "0.003", "0.001", "0.0005"}) tumbler_runs.push_back({std::string("B accuracy ") + acc, {std::string("numerics.accuracy=") + acc}});
+  for (int M : {14, 28, 56, 112, 224})
+    tumbler_runs.push_back({"C grid " + std::to_string(M), {"numerics.cells_across=" + std::to_string(M), "numerics.t_steady=none"}});
   std::vector<std::pair<std::string, Run>> T;
   for (const auto& [label, sets] : tumbler_runs) {
     T.push_back({label, run("tumbler", sets)});
@@ -231,12 +233,13 @@ int main(int argc, char** argv) {
   PlotSeries tb{{}, {}, {0.1, 0.3, 0.7}, "tumbler, grid sequencing (M = 14..112)", true};
   PlotSeries ta{{}, {}, {0.7, 0.3, 0.1}, "tumbler, old path (warm-up; M = 14..56)", true};
   PlotSeries tacc{{}, {}, {0.2, 0.6, 0.2}, "tumbler, numerics.accuracy 1e-2..5e-4", true};
+  PlotSeries tn{{}, {}, {0.1, 0.6, 0.8}, "tumbler, numerics.t_steady = none (M = 14..224)", true};
   PlotSeries sh{{}, {}, {0.5, 0.2, 0.6}, "shear cell (exact IS), 25..800 cells", true};
   PlotSeries def{{}, {}, {0.0, 0.0, 0.0}, "default main job (28 tubes)", true};
   for (const auto& [label, r] : T) {
     const double e = std::abs(r.IS - ref) / ref;
     csv << "tumbler," << label << "," << r.grid << "," << r.cpu << "," << r.wall << "," << r.IS << "," << e << ",\"" << r.path << "\"\n";
-    PlotSeries& s = label[0] == 'A' ? ta : (label.find("accuracy") != std::string::npos ? tacc : tb);
+    PlotSeries& s = label[0] == 'A' ? ta : label[0] == 'C' ? tn : (label.find("accuracy") != std::string::npos ? tacc : tb);
     s.x.push_back(e), s.y.push_back(r.cpu);
   }
   def.x = {std::abs(b.IS - ref) / ref};
@@ -248,7 +251,7 @@ int main(int argc, char** argv) {
     csv << "shear_cell," << label << "," << r.grid << "," << r.cpu << "," << r.wall << "," << r.IS << "," << e << ",\"" << r.path << "\"\n";
     sh.x.push_back(e), sh.y.push_back(r.cpu);
   }
-  save_line_plot(out + ".png", {tb, ta, tacc, sh, def}, "relative error of the steady IS", "CPU time of the solve (s)",
+  save_line_plot(out + ".png", {tb, ta, tacc, tn, sh, def}, "relative error of the steady IS", "CPU time of the solve (s)",
                  "segflow continuum: cost against accuracy", true, true);
   std::printf("tumbler reference IS %.6f (order %.2f); wrote %s.csv and %s.png\n", ref, p, out.c_str(), out.c_str());
   return 0;
