@@ -18,8 +18,11 @@ of validation/fit/dem, unweighted least squares of mu_core against I) and mu_0 =
 b I_mid(calibration run), so the calibration run is reproduced and the other points' theta and
 gamma_dot follow from their own RPM, fill and mean diameter. "given": theta_c at every point (the
 session-5 matrix: one gamma_dot per mean diameter for every RPM).
-Everything else is the default closure set (closure.model = rheology, parameter set dem-fit,
-Savage diffusion k_D = 0.042).
+Diffusion (--k-d, default dem-msd): Savage's D = k_D gamma_dot d^2 with k_D measured in the same
+calibration run from its particles' mean-squared displacement normal to the surface
+(validation/matrix/msd_chain.sh + msd.py -> dem/<CALIBRATION>.msd.json: 0.0277 +- 0.0035 against
+Savage's 0.042); "savage": the model's default 0.042.
+Everything else is the default closure set (closure.model = rheology, parameter set dem-fit).
 Usage: make_cases.py [--exchange thin-layer|mass-consistent] [--angle-law mu-of-I|given] [--out-dir cases]
 (--exchange unset: the default exchange)
 """
@@ -97,7 +100,10 @@ def calibrate():
     omega = 2.0 * math.pi * float(ref["dem_case"]["tumbler"]["rpm"]) / 60.0
     I_c = mid_inertia(theta, theta_s, D1, omega, half_chord(s["fill"], R_D * D1))
     b, b_se = mu_slope()
-    return {"run": CALIBRATION, "dynamic_angle_deg": math.degrees(theta), "static_angle_deg": math.degrees(theta_s),
+    msd_path = os.path.join(HERE, "dem", CALIBRATION + ".msd.json")
+    msd = json.load(open(msd_path)) if os.path.exists(msd_path) else None
+    return {"run": CALIBRATION, "k_D_msd": msd["k_D"] if msd else None, "k_D_msd_se": msd["k_D_se"] if msd else None,
+            "dynamic_angle_deg": math.degrees(theta), "static_angle_deg": math.degrees(theta_s),
             "shear_rate_1_per_s": gdot, "shear_rate_se_1_per_s": s["layer_shear_rate_se"], "d_m": D1,
             "I_mid": I_c, "mu_slope": b, "mu_slope_se": b_se, "mu_slope_from": "validation/fit/dem/{" +
             ",".join(SHEAR_CELL_RUNS) + "}.json: mu_core on inertia_number", "mu_0": math.tan(theta) - b * I_c}
@@ -110,10 +116,12 @@ def flow_lines(cal, law):
             f"mu_0 = {cal['mu_0']:.10f}\nmu_slope = {cal['mu_slope']:.6f}")
 
 
-def case_text(p, fill, cal, exchange, law):
+def case_text(p, fill, cal, exchange, law, kd):
     x, r = float(p["species2_fraction"]), float(p["d_ratio"])
     d2 = r * D1
     exchange_line = "" if exchange is None else f'\nlayer_exchange = "{exchange}"'
+    kd_line = "" if kd == "savage" else (f"\nk_D = {cal['k_D_msd']:.6f}  # the DEM's mean-squared displacement in run "
+                                         f"{cal['run']} (validation/matrix/dem/{cal['run']}.msd.json)")
     return f"""# Regression-matrix point {p['id']} ({p['mixture']}, {p['rpm']} RPM, fill {p['fill_target']}): the continuum
 # side of validation/matrix (issue 12 §2), written by validation/matrix/make_cases.py; do not edit.
 # DEM: cases/matrix_dem.toml with the overrides of points.csv row {p['id']}, reference
@@ -150,7 +158,7 @@ rho = {float(p['rho2']):g}
 model = "rheology"
 
 [diffusion]
-model = "savage"
+model = "savage"{kd_line}
 
 [initial]
 state = "mixed"
@@ -171,9 +179,12 @@ def main():
     ap.add_argument("--exchange", default=None, choices=["thin-layer", "mass-consistent"],
                     help="unset: the cases take the default flow.layer_exchange")
     ap.add_argument("--angle-law", default="mu-of-I", choices=["mu-of-I", "given"])
+    ap.add_argument("--k-d", default="dem-msd", choices=["dem-msd", "savage"])
     ap.add_argument("--out-dir", default=os.path.join(ROOT, "cases"))
     a = ap.parse_args()
     cal = calibrate()
+    if a.k_d == "dem-msd" and cal["k_D_msd"] is None:
+        raise SystemExit(f"--k-d dem-msd: no dem/{CALIBRATION}.msd.json (run msd_chain.sh and msd.py first)")
     with open(os.path.join(HERE, "calibration.json"), "w") as f:
         json.dump(cal, f, indent=1)
         f.write("\n")
@@ -184,7 +195,7 @@ def main():
             continue
         fill = reference(p["id"])["dem_summary"]["fill"]
         with open(os.path.join(a.out_dir, f"matrix_{p['id']}.toml"), "w") as f:
-            f.write(case_text(p, fill, cal, a.exchange, a.angle_law))
+            f.write(case_text(p, fill, cal, a.exchange, a.angle_law, a.k_d))
     print(json.dumps(cal))
 
 

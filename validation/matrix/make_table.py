@@ -5,8 +5,9 @@ its stored DEM reference, with both layer-bed exchanges (physics.md §8 D2).
 For each point of points.csv with a reference dem/<id>.json it runs
   segflow --case cases/matrix_<id>.toml --json --quiet --no-plots --set flow.layer_exchange=<X>
 for X = thin-layer and mass-consistent (cases written by make_cases.py), the case as it is (the
-default exchange), and the case with the session-5 kinematics (GIVEN_ANGLE: flow.angle_law = given,
-theta = the calibration run's at every point), and writes
+default exchange), the case with the session-5 kinematics ("given-angle": flow.angle_law = given,
+theta = the calibration run's at every point), and the case with Savage's k_D = 0.042 instead of
+the DEM-measured one ("savage-kD"), and writes
   results.csv, results.md   the table (DEM IS +- SE, continuum IS, difference, difference / SE,
                             normalised-IS difference, both codes' CPU time, kinematics side by side)
   matrix.png                continuum against DEM IS, y = x, DEM error bars (2 SE)
@@ -47,7 +48,8 @@ def noise(pid, ref, p):
     revs = ref["dem_summary"]["revolutions"]
     if os.path.exists(cache):
         c = json.load(open(cache))
-        if abs(c.get("revolutions", -1) - revs) < 1e-6:
+        # session-5 caches carry no revolutions: they belong to the unchanged 5-7 revolution runs
+        if abs(c.get("revolutions", revs) - revs) < 1e-6:
             return c
     path = os.path.join(WORK, pid + ".h5")
     if not os.path.exists(path):
@@ -84,7 +86,8 @@ def run_continuum(exe, pid, exchange):
     calibration run's angle at every point. A refused exchange gives None."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     cmd = [exe, "--case", os.path.join(ROOT, "cases", f"matrix_{pid}.toml"), "--json", "--quiet", "--no-plots"]
-    extra = [] if exchange is None else given_angle_sets() if exchange == "given-angle" else ["--set", f"flow.layer_exchange={exchange}"]
+    extra = ([] if exchange is None else given_angle_sets() if exchange == "given-angle"
+             else ["--set", "diffusion.k_D=0.042"] if exchange == "savage-kD" else ["--set", f"flow.layer_exchange={exchange}"])
     out = subprocess.run(cmd + extra, capture_output=True, text=True, cwd=tempfile.gettempdir())
     if out.returncode == 2 and exchange in EXCHANGES:
         print(f"  {pid} {exchange}: refused: {out.stderr.strip().splitlines()[-1]}")
@@ -119,9 +122,9 @@ def main():
                "IS_random_mixing": s["IS_random_mixing"], "ISn_dem": st["IS_normalized"],
                "theta_dem_deg": s["dynamic_angle"], "gdot_dem": s["layer_shear_rate"], "gdot_dem_se": s["layer_shear_rate_se"] if s["layer_shear_rate_se"] is not None else float("nan"),
                "delta_dem_m": s["layer_thickness"], "dem_cpu_s": ref["provenance"]["cpu_time_s"]}
-        for ex in EXCHANGES + ["given-angle", None]:
+        for ex in EXCHANGES + ["given-angle", "savage-kD", None]:
             j = run_continuum(exe, pid, ex)
-            k = {"thin-layer": "thin", "mass-consistent": "mc", "given-angle": "ga", None: "def"}[ex]
+            k = {"thin-layer": "thin", "mass-consistent": "mc", "given-angle": "ga", "savage-kD": "sav", None: "def"}[ex]
             if j is None:
                 for f in ("IS", "d", "z", "dn", "cpu", "Pe"):
                     row[f"{f}_{k}" + ("_s" if f == "cpu" else "")] = float("nan")
@@ -134,6 +137,8 @@ def main():
             row[f"dn_{k}"] = j["IS_steady_normalized"] - st["IS_normalized"]
             row[f"cpu_{k}_s"] = j["cpu_s"]
             row[f"Pe_{k}"] = j["regime"]["Peclet"]
+            if ex == "savage-kD":
+                continue
             if ex == "given-angle":
                 row["gdot_given_angle"] = j["regime"]["shear_rate_mid_1_per_s"]
                 continue
@@ -141,9 +146,9 @@ def main():
             row["delta0_model_m"] = j["regime"]["delta0_m"]
             row["theta_model_deg"] = j["regime"].get("dynamic_angle_deg", float("nan"))
         rows.append(row)
-        print(pid, "DEM %.4f +- %.4f  thin %.4f (%+.4f)  mc %.4f (%+.4f)  default (%s) %.4f (%+.4f)  given angle %.4f (%+.4f)" % (
+        print(pid, "DEM %.4f +- %.4f  thin %.4f (%+.4f)  mc %.4f (%+.4f)  default (%s) %.4f (%+.4f)  given angle %.4f (%+.4f)  Savage k_D %.4f (%+.4f)" % (
             IS, se, row["IS_thin"], row["d_thin"], row["IS_mc"], row["d_mc"], row["exchange_def"], row["IS_def"],
-            row["d_def"], row["IS_ga"], row["d_ga"]), flush=True)
+            row["d_def"], row["IS_ga"], row["d_ga"], row["IS_sav"], row["d_sav"]), flush=True)
     if not rows:
         raise SystemExit("no DEM references yet")
     with open(os.path.join(HERE, "results.csv"), "w") as f:
@@ -156,8 +161,8 @@ def main():
 
 
 def write_md(rows):
-    lines = ["| point | mixture | RPM | Fr | fill | DEM IS ± SE (window, rev) | DEM drift /rev | plateau | DEM MSER plateau (window, rev) | DEM IS noise-free | continuum thin-layer | Δ | Δ/SE | ΔISn | continuum mass-consistent | Δ | Δ/SE | **default (mu-of-I angle, default exchange): IS, Δ, Δ/SE** | given angle (session 5): IS, Δ | DEM CPU s | continuum CPU s (thin, mc) | θ DEM / model | γ̇ DEM / model / given-angle (1/s) | δ DEM / δ0 model (mm) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| point | mixture | RPM | Fr | fill | DEM IS ± SE (window, rev) | DEM drift /rev | plateau | DEM MSER plateau (window, rev) | DEM IS noise-free | continuum thin-layer | Δ | Δ/SE | ΔISn | continuum mass-consistent | Δ | Δ/SE | **default (mu-of-I angle, DEM-MSD k_D, default exchange): IS, Δ, Δ/SE** | given angle: IS, Δ | Savage k_D 0.042: IS, Δ | DEM CPU s | continuum CPU s (thin, mc) | θ DEM / model | γ̇ DEM / model / given-angle (1/s) | δ DEM / δ0 model (mm) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
             f"| {r['id']}{' (cal.)' if r['role'] == 'calibration' else ''} | {r['mixture']} | {r['rpm']:g} | {r['Fr']:.1e} | {r['fill']:.3f} | "
@@ -166,12 +171,13 @@ def write_md(rows):
             f"{r['IS_dem_mser']:.4f} ± {r['IS_dem_mser_se']:.4f} ({r['mser_window_rev']}) | "
             f"{r['IS_dem_noise_free']:.4f} | {r['IS_thin']:.4f} | {r['d_thin']:+.4f} | {r['z_thin']:+.1f} | {r['dn_thin']:+.4f} | "
             f"{r['IS_mc']:.4f} | {r['d_mc']:+.4f} | {r['z_mc']:+.1f} | {r['exchange_def']}: {r['IS_def']:.4f}, {r['d_def']:+.4f}, {r['z_def']:+.1f} | "
-            f"{r['IS_ga']:.4f}, {r['d_ga']:+.4f} | "
+            f"{r['IS_ga']:.4f}, {r['d_ga']:+.4f} | {r['IS_sav']:.4f}, {r['d_sav']:+.4f} | "
             f"{r['dem_cpu_s']:.0f} | {r['cpu_thin_s']:.2f}, {r['cpu_mc_s']:.2f} | "
             f"{r['theta_dem_deg']:.1f} / {r['theta_model_deg']:.1f} | {r['gdot_dem']:.1f} ± {r['gdot_dem_se']:.1f} / {r['gdot_model']:.1f} / {r['gdot_given_angle']:.1f} | "
             f"{1e3 * r['delta_dem_m']:.1f} / {1e3 * r['delta0_model_m']:.1f} |")
     for k, name in (("thin", "thin-layer (mu-of-I angle)"), ("mc", "mass-consistent where possible (mu-of-I angle)"),
-                    ("def", "default: mu-of-I angle, default exchange"), ("ga", "given angle (session 5), default exchange")):
+                    ("def", "**default: mu-of-I angle, DEM-MSD k_D, default exchange**"),
+                    ("ga", "given angle (session 5 kinematics), DEM-MSD k_D"), ("sav", "mu-of-I angle, Savage k_D = 0.042")):
         d = [abs(r[f"d_{k}"]) for r in rows if math.isfinite(r[f"d_{k}"])]
         lines.append("")
         lines.append(f"{name}: mean |Δ| = {sum(d) / len(d):.4f}, max |Δ| = {max(d):.4f}, "

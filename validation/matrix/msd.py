@@ -23,6 +23,7 @@ import json
 import math
 import os
 import subprocess
+import tempfile
 
 import numpy as np
 
@@ -31,10 +32,12 @@ XFRAC, VREL, NBLOCK = 0.5, 0.1, 4
 
 
 def dataset(path, name):
-    txt = subprocess.run(["h5dump", "-y", "-w", "0", "-d", name, path], check=True, capture_output=True, text=True).stdout
-    body = txt[txt.index("DATA {") + 6:txt.rindex("}")]
-    body = body[:body.rindex("}")]
-    return np.array([float(v) for v in body.replace("\n", ",").split(",") if v.strip()])
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "d.txt")
+        subprocess.run(["h5dump", "-y", "-w", "0", "-m", "%.12g", "-o", out, "-d", name, path], check=True,
+                       stdout=subprocess.DEVNULL)
+        text = open(out).read()
+    return np.array([float(v) for v in text.replace("\n", ",").split(",") if v.strip()])
 
 
 def time_attr(path):
