@@ -8,10 +8,10 @@
 #include <stdexcept>
 
 #include "continuum/baffled_tumbler.hpp"
-#include "continuum/bound_repair.hpp"
+#include "continuum/run_record.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/json_number.hpp"
 #include "io/progress.hpp"
-#include "measure/intensity.hpp"
 #include "time/periodic_solve.hpp"
 
 namespace segflow {
@@ -158,30 +158,8 @@ ContinuumResult run_periodic(ContinuumProblem& problem, const NumericsOptions& o
   const SparsityPattern stencil = sys.jacobian_pattern();
   PeriodicOptions po = periodic_options(*bp, opt);
   const double T = po.period;
-  std::vector<double> work(sys.size());
-  po.io.projection = [&](double, double* y, double* corr) {  // as the steady runner's (runner.cpp)
-    work.assign(y, y + sys.size());
-    const RepairReport rep = repair_bounds(work, sys.mass_weights(), stencil);
-    if (rep.cells == 0) return false;
-    for (std::size_t i = 0; i < work.size(); ++i) {
-      corr[i] = work[i] - y[i];
-      y[i] = work[i];
-    }
-    ++r.bound_repairs;
-    r.max_bound_violation = std::max(r.max_bound_violation, rep.max_violation);
-    return true;
-  };
-  auto observe = [&](double t, const double* x) {
-    const Intensity I = intensity_of_segregation(problem.box_concentrations(t, x));
-    r.t.push_back(t);
-    r.IS.push_back(I.IS);
-    r.IS_normalized.push_back(I.normalized);
-    r.residual.push_back(NAN);
-    const auto [lo, hi] = problem.bounds(x);
-    r.c_min = std::min(r.c_min, lo);
-    r.c_max = std::max(r.c_max, hi);
-    r.mass_error = std::max(r.mass_error, problem.mass_error(x));
-  };
+  po.io.projection = bound_projection(sys, stencil, r);  // as the steady runner's
+  auto observe = [&](double t, const double* x) { record_sample(r, problem, t, x, NAN); };
   observe(0.0, c.data());
   ProgressBar bar(problem.name(), progress_bar);
   auto period_done = [&](long n, const double*) {
@@ -200,9 +178,8 @@ ContinuumResult run_periodic(ContinuumProblem& problem, const NumericsOptions& o
 }
 
 nlohmann::json periodic_json(const PeriodicSummary& s) {
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json phase = nlohmann::json::array();
-  for (double v : s.IS_phase) phase.push_back(num(v));
+  for (double v : s.IS_phase) phase.push_back(json_number(v));
   return {{"period_s", s.period},
           {"converged", s.converged},
           {"periodic_tol", s.tol},
@@ -212,7 +189,7 @@ nlohmann::json periodic_json(const PeriodicSummary& s) {
           {"IS_period_min", s.IS_min},
           {"IS_period_max", s.IS_max},
           {"IS_normalized_period_mean", s.IS_normalized_mean},
-          {"IS_phase_bins_mean", num(s.IS_phase_mean)},
+          {"IS_phase_bins_mean", json_number(s.IS_phase_mean)},
           {"IS_phase", phase},
           {"change_per_period", s.change_per_period},
           {"IS_mean_per_period", s.IS_mean_per_period}};

@@ -5,6 +5,7 @@
 
 #include "continuum/field_writer.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/json_number.hpp"
 #include "io/readable_json.hpp"
 
 namespace segflow {
@@ -45,12 +46,11 @@ nlohmann::json discretisation_json(const ContinuumResult& r) {
   nlohmann::json grids = nlohmann::json::array();
   for (const auto& g : r.grids)
     grids.push_back({{"resolution", g.resolution}, {"unknowns", g.unknowns}, {"IS", g.IS}, {"newton_iters", g.newton_iters}});
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  return {{"IS_error_estimate", num(r.IS_error)},
-          {"IS_error_relative", num(r.IS_error / r.IS_steady)},
-          {"IS_error_bracket", {num(r.IS_error_low), num(r.IS_error_high)}},
+  return {{"IS_error_estimate", json_number(r.IS_error)},
+          {"IS_error_relative", json_number(r.IS_error / r.IS_steady)},
+          {"IS_error_bracket", {json_number(r.IS_error_low), json_number(r.IS_error_high)}},
           {"method", "Richardson from the last two grids (ratio 2), order 2; bracket: orders 2 and 1"},
-          {"observed_order", num(r.observed_order)},
+          {"observed_order", json_number(r.observed_order)},
           {"grids", grids}};
 }
 

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "continuum/bound_repair.hpp"
+#include "continuum/run_record.hpp"
 #include "core/error.hpp"
 #include "io/progress.hpp"
 #include "time/cvode_integrator.hpp"
@@ -115,7 +116,6 @@ class ContinuumRun {
   FvSystem& sys_;
   ContinuumResult r_;
   const SparsityPattern stencil_;
-  std::vector<double> work_;
   IntegratorOptions io_;
   std::vector<double> c0_;
   CvodeIntegrator cv_;
@@ -124,37 +124,13 @@ class ContinuumRun {
   double first_residual_ = -1.0, progress_ = 0.0;
 };
 
-// Bound projection: BDF can overshoot [0, 1] by up to the local error tolerance, and CVODE's
-// WRMS error norm lets a single cell take ~sqrt(N) times rtol. Projecting inside CVODE (rather
-// than repairing and restarting) keeps the order and step size of the method.
+// Bound projection inside CVODE (run_record.hpp).
 IntegratorOptions ContinuumRun::with_projection(IntegratorOptions io) {
-  work_.resize(sys_.size());
-  io.projection = [this](double, double* y, double* corr) {
-    work_.assign(y, y + sys_.size());
-    const RepairReport rep = repair_bounds(work_, sys_.mass_weights(), stencil_);
-    if (rep.cells == 0) return false;
-    for (std::size_t i = 0; i < work_.size(); ++i) {
-      corr[i] = work_[i] - y[i];
-      y[i] = work_[i];
-    }
-    ++r_.bound_repairs;
-    r_.max_bound_violation = std::max(r_.max_bound_violation, rep.max_violation);
-    return true;
-  };
+  io.projection = bound_projection(sys_, stencil_, r_);
   return io;
 }
 
-void ContinuumRun::observe(double t, const double* c, double residual) {
-  const Intensity I = intensity_of_segregation(p_.box_concentrations(t, c));
-  r_.t.push_back(t);
-  r_.IS.push_back(I.IS);
-  r_.IS_normalized.push_back(I.normalized);
-  r_.residual.push_back(residual);
-  const auto [lo, hi] = p_.bounds(c);
-  r_.c_min = std::min(r_.c_min, lo);
-  r_.c_max = std::max(r_.c_max, hi);
-  r_.mass_error = std::max(r_.mass_error, p_.mass_error(c));
-}
+void ContinuumRun::observe(double t, const double* c, double residual) { record_sample(r_, p_, t, c, residual); }
 
 // Steps CVODE to stop_at; with `steady_test`, stops early at twice the time the steady test first held.
 void ContinuumRun::integrate(double stop_at, bool steady_test, double progress_lo, double progress_hi) {

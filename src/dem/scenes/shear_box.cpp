@@ -193,8 +193,9 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   return j;
 }
 
+// Scene::validate left empty: no cross-key checks for this scene.
 const SceneRegistry::Registration reg(
-    {"shear_box", "speed benchmark: sheared periodic box (validation/dem)", declare, run, true});
+    {"shear_box", "speed benchmark: sheared periodic box (validation/dem)", declare, run, true, {}});
 
 }  // namespace
 }  // namespace segflow::dem
