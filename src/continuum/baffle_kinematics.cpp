@@ -6,10 +6,12 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/segment_scan.hpp"
+
 namespace segflow {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kCutSamples = 400;  // as the DEM scene's cut (tumbler_phase.cpp)
+constexpr int kCutSamples = 400;  // as the DEM scene's cut (dem/scenes/tumbler/phase.cpp)
 }  // namespace
 
 BaffleKinematics::BaffleKinematics(const StreamtubeGrid& grid, const BaffleSpec& spec) : g_(grid), spec_(spec) {
@@ -81,26 +83,18 @@ double BaffleKinematics::flowing_depth(double beta, double x) const {
 BaffleCut BaffleKinematics::cut_of(const Point& root, const Point& tip) const {
   BaffleCut c;
   const double L = g_.section().L;
-  double y_lo = INFINITY, y_hi = -INFINITY, x_sum = 0.0;
   bool above = false, below = false;
-  int n = 0;
-  for (int k = 0; k <= kCutSamples; ++k) {
-    const double a = static_cast<double>(k) / kCutSamples;
-    const double x = root.x + a * (tip.x - root.x), y = root.y + a * (tip.y - root.y);
-    if (!(std::abs(x) < L)) continue;
+  const SegmentBandScan in = scan_segment(root.x, root.y, tip.x, tip.y, kCutSamples, [&](double x, double y) {
+    if (!(std::abs(x) < L)) return false;
     const double dl = g_.delta(x / L);
     if (y >= 0.0) above = true;
     if (y <= -dl) below = true;
-    if (!(y < 0.0 && y > -dl)) continue;
-    c.x_from = n == 0 ? x : std::min(c.x_from, x);
-    c.x_to = n == 0 ? x : std::max(c.x_to, x);
-    y_lo = std::min(y_lo, y);
-    y_hi = std::max(y_hi, y);
-    x_sum += x;
-    ++n;
-  }
-  if (n == 0) return c;
-  c.depth_fraction = std::min(1.0, (y_hi - y_lo) / g_.delta(x_sum / n / L));
+    return y < 0.0 && y > -dl;
+  });
+  if (in.n == 0) return c;
+  c.x_from = in.x_from;
+  c.x_to = in.x_to;
+  c.depth_fraction = std::min(1.0, (in.y_hi - in.y_lo) / g_.delta(in.x_sum / in.n / L));
   c.full = above && below;
   return c;
 }

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/segment_scan.hpp"
+
 namespace segflow::dem::scenes {
 
 namespace {
@@ -147,22 +149,14 @@ BaffleCut PhaseAverage::cut(int p) const {
     return t > 0 ? (1 - t) * v[i] + t * v[i + 1] : v[i];
   };
   constexpr int kScan = 400;
-  double eta_lo = INFINITY, eta_hi = -INFINITY, xi_sum = 0;
-  int n = 0;
-  for (int k = 0; k <= kScan; ++k) {
-    const double t = static_cast<double>(k) / kScan;
-    const double x = b[2] + t * (b[0] - b[2]), y = b[3] + t * (b[1] - b[3]);
+  const SegmentBandScan in = scan_segment(b[2], b[3], b[0], b[1], kScan, [&](double x, double y) {
     const double s = at(L.surface, x), th = at(L.thickness, x);
-    if (!(std::isfinite(s) && std::isfinite(th)) || y >= s || y <= s - th) continue;
-    c.xi_from = n == 0 ? x : std::min(c.xi_from, x);
-    c.xi_to = n == 0 ? x : std::max(c.xi_to, x);
-    eta_lo = std::min(eta_lo, y);
-    eta_hi = std::max(eta_hi, y);
-    xi_sum += x;
-    ++n;
-  }
-  if (n == 0) return c;
-  c.depth_fraction = std::min(1.0, (eta_hi - eta_lo) / at(L.thickness, xi_sum / n));
+    return std::isfinite(s) && std::isfinite(th) && !(y >= s || y <= s - th);
+  });
+  if (in.n == 0) return c;
+  c.xi_from = in.x_from;
+  c.xi_to = in.x_to;
+  c.depth_fraction = std::min(1.0, (in.y_hi - in.y_lo) / at(L.thickness, in.x_sum / in.n));
   return c;
 }
 
