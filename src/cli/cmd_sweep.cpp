@@ -20,15 +20,16 @@ int jobs = 2;
 CLI::Option* jobs_opt = nullptr;
 bool quiet = false, no_plots = false, scale_boxes = false;
 
-// One curve of IS_steady against the first key per value of the second key.
+// One curve of IS (steady or period mean) against the first key per value of the second key.
 void write_plot(const parallel::SweepTable& t, const std::string& path) {
   const auto& axes = t.axes;
   std::map<std::string, PlotSeries> curves;
+  const std::string key = t.periodic ? "IS_period_mean" : "IS_steady", is = sweep_is_label(t.periodic);
   for (std::size_t k = 0; k < t.ok.size(); ++k) {
     if (!t.ok[k]) continue;
     const auto v = t.values(k);
     const std::string label =
-        axes.size() > 1 ? axes[1].key + " = " + v[1] : (scale.empty() ? "IS_steady" : "IS_steady, " + scale + " scale-up");
+        axes.size() > 1 ? axes[1].key + " = " + v[1] : (scale.empty() ? key : key + ", " + scale + " scale-up");
     auto& c = curves[label];
     c.label = label;
     c.x.push_back(std::stod(v[0]));
@@ -43,7 +44,7 @@ void write_plot(const parallel::SweepTable& t, const std::string& path) {
     series.push_back(c);
   }
   const std::string png = (std::filesystem::path(out).parent_path() / std::filesystem::path(out).stem()).string() + ".png";
-  save_line_plot(png, series, axes[0].key, "steady IS", "steady IS, " + std::filesystem::path(path).stem().string());
+  save_line_plot(png, series, axes[0].key, is, is + ", " + std::filesystem::path(path).stem().string());
 }
 
 int sweep() {
@@ -72,7 +73,7 @@ int sweep() {
   return t.failed ? 3 : 0;
 }
 
-const Commands::Registration reg({"sweep", "run a case over a grid of one or two keys (e.g. RPM x fill) and tabulate steady IS",
+const Commands::Registration reg({"sweep", "run a case over a grid of one or two keys (e.g. RPM x fill) and tabulate steady (or period-mean) IS",
                                   [](CLI::App& sub) -> std::function<int()> {
                                     sub.add_option("--case", case_name, "case NAME or PATH")->required();
                                     sub.add_option("--model", model, "closure (overrides closure.model)");

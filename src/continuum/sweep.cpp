@@ -125,7 +125,8 @@ SweepPlan plan_sweep(const std::string& case_path, const std::vector<Override>& 
         o.push_back({"output.box_size", p.derived_box});
       }
     }
-    load_continuum_case(raw, o);  // validation only: any bad point stops the sweep before it runs
+    // Validation only: any bad point stops the sweep before it runs.
+    if (load_continuum_case(raw, o)->problem->period() > 0.0) s.periodic = true;
     plan.overrides[k] = std::move(o);
     s.points.push_back(std::move(p));
   }
@@ -196,8 +197,10 @@ std::string sweep_csv(const SweepResult& s) {
   for (const auto& a : s.axes) os << a.key << ",";
   if (!s.rule.name.empty()) os << "flow.rpm (" << s.rule.name << " rule),";
   if (s.rule.boxes) os << "output.box_size (scaled),";
-  os << "Froude,Peclet,ok,IS_steady,IS_steady_normalized,IS_steady_std,t_steady_s,steady_reached,mass_error,c_min,c_max,steps,"
-        "rhs_evals,jac_evals,wall_s,warnings\n";
+  os << "Froude,Peclet,ok,"
+     << (s.periodic ? "IS_period_mean,IS_normalized_period_mean,IS_period_std,t_periodic_s,periodic_reached,"
+                    : "IS_steady,IS_steady_normalized,IS_steady_std,t_steady_s,steady_reached,")
+     << "mass_error,c_min,c_max,steps,rhs_evals,jac_evals,wall_s,warnings\n";
   for (const auto& p : s.points) {
     for (const auto& v : p.values) os << v << ",";
     if (!s.rule.name.empty()) os << p.derived_rpm << ",";

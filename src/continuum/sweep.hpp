@@ -45,7 +45,10 @@ struct SweepResult {
   ScaleRule rule;
   std::vector<SweepPoint> points;  // row-major over the axes
   double wall_s = 0.0;
+  bool periodic = false;  // a time-periodic geometry (the baffled drum): IS is the period mean
 };
+// The IS a sweep tabulates, for plots: "steady IS" or, periodic, "period-mean IS".
+inline const char* sweep_is_label(bool periodic) { return periodic ? "period-mean IS" : "steady IS"; }
 
 // A validated sweep, not yet run: the base case, each point's overrides and the empty result.
 struct SweepPlan {
@@ -71,6 +74,9 @@ void run_sweep_points(SweepPlan& plan, const std::vector<std::size_t>& order, bo
 SweepResult run_sweep(const std::string& case_path, const std::vector<Override>& base, const std::vector<SweepAxis>& axes,
                       int jobs, bool progress_bar, const ScaleRule& rule = {}, bool continuation = true);
 
+// One row per point. A periodic sweep's IS columns are the last revolution's (IS_period_mean,
+// IS_normalized_period_mean, IS_period_std; t_periodic_s, periodic_reached); a steady sweep's
+// are IS_steady, IS_steady_normalized, IS_steady_std, t_steady_s, steady_reached.
 std::string sweep_csv(const SweepResult& s);
 
 }  // namespace segflow

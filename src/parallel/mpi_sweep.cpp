@@ -255,6 +255,7 @@ SweepTable run_sweep_mpi(const std::string& case_path, const std::vector<Overrid
     }
   if (status == 0) {
     t.csv = res.front().header;
+    t.periodic = t.csv.find(",IS_period_mean,") != std::string::npos;  // the units' sweep_csv header
     for (const auto& r : res) {
       t.csv += r.body;
       t.ok.insert(t.ok.end(), r.ok.begin(), r.ok.end());

@@ -22,6 +22,7 @@ struct SweepTable {
   std::string csv;
   std::vector<std::uint8_t> ok;  // per point, row-major
   std::vector<double> IS;        // IS_steady per point (NaN when failed)
+  bool periodic = false;         // IS is the period mean (SweepResult::periodic)
   long failed = 0;
   double wall_s = 0.0;
   int ranks = 1;

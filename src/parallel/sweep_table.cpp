@@ -18,6 +18,7 @@ SweepTable table_of(const SweepResult& s) {
   SweepTable t;
   t.axes = s.axes;
   t.csv = sweep_csv(s);
+  t.periodic = s.periodic;
   for (const auto& p : s.points) {
     t.ok.push_back(p.ok);
     t.IS.push_back(p.ok ? p.result.IS_steady : NAN);

@@ -5,17 +5,20 @@
 // are checked with a clear error (exit 2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
+#include <sstream>
 
 #include "continuum/baffle_periodic.hpp"
 #include "continuum/baffled_tumbler.hpp"
 #include "continuum/continuum_case.hpp"
+#include "continuum/sweep.hpp"
+#include "parallel/mpi_sweep.hpp"
 #include "time/cvode_integrator.hpp"
+#include "../reliability/cli_run.hpp"
 
 using namespace segflow;
 namespace fs = std::filesystem;
@@ -68,22 +71,6 @@ std::vector<double> cut_times(const BaffledTumblerProblem& B, int samples = 720)
     if (B.kinematics().flow_at(tk, f)) t.push_back(tk);
   }
   return t;
-}
-
-struct CmdResult {
-  int status = -1;
-  std::string output;
-};
-
-CmdResult run(const std::string& args) {
-  const std::string cmd = "'" SEGFLOW_BINARY "' " + args + " 2>&1";
-  CmdResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
 }
 
 }  // namespace
@@ -256,15 +243,54 @@ TEST(BaffledTumbler, BadBaffleKeysExitTwoNamingKeyAndRange) {
            {"numerics.periodic_tol=0", "numerics.periodic_tol", "1e-12"},
            {"numerics.max_periods=0", "numerics.max_periods", "100000"},
            {"output.phase_bins=0", "output.phase_bins", "3600"}}) {
-    const CmdResult r = run(c + "--set " + set);
+    const test::CliResult r = test::run_segflow(c + "--set " + set, dir);
     EXPECT_EQ(r.status, 2) << set << ": " << r.output;
     EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(range), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "o.h5"));
   }
   // A typo'd key is refused too (the schema knows the baffle's keys).
-  const CmdResult r = run(c + "--set geometry.baffle_lenght=0.5");
+  const test::CliResult r = test::run_segflow(c + "--set geometry.baffle_lenght=0.5", dir);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("baffle_length"), std::string::npos) << r.output;
   fs::remove_all(dir);
+}
+
+// `segflow sweep` over a baffled drum tabulates the period mean and says so: its CSV columns
+// and plot label are the period-mean IS's, the value is the run's IS_period_mean; a steady
+// drum's sweep keeps IS_steady and "steady IS".
+TEST(BaffledTumbler, SweepLabelsThePeriodMeanIS) {
+  const fs::path dir = fs::temp_directory_path() / ("segflow_baffle_sweep_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "b.toml") << kBase;
+  const SweepResult s = run_sweep((dir / "b.toml").string(), {}, {parse_sweep_axis("geometry.baffle_length=0.5")}, 1, false);
+  fs::remove_all(dir);
+  ASSERT_EQ(s.points.size(), 1u);
+  ASSERT_TRUE(s.points[0].ok) << s.points[0].error;
+  EXPECT_TRUE(s.periodic);
+  EXPECT_TRUE(parallel::table_of(s).periodic);
+  EXPECT_STREQ(sweep_is_label(s.periodic), "period-mean IS");
+  const std::string csv = sweep_csv(s);
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(csv);
+  for (std::string line, cell; std::getline(lines, line);) {
+    rows.emplace_back();
+    std::istringstream cells(line);
+    while (std::getline(cells, cell, ',')) rows.back().push_back(cell);
+  }
+  ASSERT_EQ(rows.size(), 2u) << csv;
+  EXPECT_EQ(csv.find("IS_steady"), std::string::npos) << csv;
+  const auto col = std::find(rows[0].begin(), rows[0].end(), "IS_period_mean") - rows[0].begin();
+  ASSERT_LT(col, static_cast<long>(rows[1].size())) << csv;
+  const double mean = s.points[0].result.periodic.IS_mean;
+  EXPECT_NEAR(std::stod(rows[1][col]), mean, 1e-9 * mean);  // printed to 10 digits
+  EXPECT_EQ(rows[0][col + 1], "IS_normalized_period_mean");
+  EXPECT_EQ(rows[0][col + 2], "IS_period_std");
+
+  const SweepPlan steady = plan_sweep(SEGFLOW_SOURCE_DIR "/cases/tumbler.toml", {}, {parse_sweep_axis("flow.rpm=12")});
+  EXPECT_FALSE(steady.result.periodic);
+  EXPECT_STREQ(sweep_is_label(false), "steady IS");
+  const std::string steady_csv = sweep_csv(steady.result);
+  EXPECT_NE(steady_csv.find(",IS_steady,IS_steady_normalized,IS_steady_std,t_steady_s,steady_reached,"), std::string::npos);
+  EXPECT_EQ(steady_csv.find("period"), std::string::npos);
 }
