@@ -18,6 +18,7 @@
 #include "models/rheology_fit.hpp"
 #include "models/rheology_functions.hpp"
 #include "models/rheology_terms.hpp"
+#include "tests/cli_run.hpp"
 
 namespace segflow {
 namespace {
@@ -108,20 +109,8 @@ TEST(SizeFit, RejectsPointsWithoutSizeRatioOrError) {
   EXPECT_THROW(fit_size_term(d, rh, {}, fixed_size()), InputError);  // 1 point, 2 parameters
 }
 
-struct CliRun {
-  int status;
-  std::string out;
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(SEGFLOW_BINARY) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WEXITSTATUS(st), out};
-}
+using test::CliResult;
+CliResult run_segflow_quiet(const std::string& args) { return test::run_segflow(args, test::Stderr::dropped); }
 
 // A tiny DEM set (4 x 4 x 8 d, few strains; ~4 s of CPU): 3 density runs (I = 0.09-0.29, all
 // below I_c, so a_high is fixed) and 2 size runs; the fit's numbers
@@ -130,14 +119,14 @@ TEST(Calibrate, TinyDemSetEndToEndIsTheSetTheContinuumUses) {
   const fs::path dir = fs::temp_directory_path() / ("segflow_calibrate_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const std::string prefix = (dir / "tiny").string();
-  const CliRun r = run_cli(
+  const CliResult r = run_segflow_quiet(
       "calibrate --json --quiet --name tiny --out " + prefix +
       " --set stiffness.factor=1e-4 shear.length_x=4 shear.length_z=4 shear.depth=8 shear.core_margin=2"
       " shear.settle_strain=3 intruder.fit_from_strain=2 intruder.min_fit_strain=0.5"
       " --density-set shear.strain=8 --size-set shear.strain=12 intruder.fit_from_strain=3 intruder.window_strain=8"
       " intruder.count=16 --wall-velocities 0.15,0.3,0.6 --size-ratios 0.5,1 --fix a_high=0.83 C=2.7");
-  ASSERT_EQ(r.status, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
   ASSERT_TRUE(fs::exists(prefix + ".toml"));
   ASSERT_TRUE(fs::exists(prefix + "_points.csv"));
   const ParameterSet set = load_parameter_set(prefix + ".toml", "", {}, kParameterSetKey);
@@ -165,9 +154,9 @@ TEST(Calibrate, TinyDemSetEndToEndIsTheSetTheContinuumUses) {
   for (const auto& s : L->parameter_set.from_set) k_reported = k_reported || s.rfind("closure.k = ", 0) == 0;
   EXPECT_TRUE(k_reported);
   // The fit-only path on the stored points reproduces the set.
-  const CliRun again = run_cli("calibrate --json --name tiny --points " + prefix + "_points.csv --out " +
-                               (dir / "again").string() + " --fix a_high=0.83 C=2.7");
-  ASSERT_EQ(again.status, 0) << again.out;
+  const CliResult again = run_segflow_quiet("calibrate --json --name tiny --points " + prefix + "_points.csv --out " +
+                                            (dir / "again").string() + " --fix a_high=0.83 C=2.7");
+  ASSERT_EQ(again.status, 0) << again.output;
   const ParameterSet set2 = load_parameter_set((dir / "again.toml").string(), "", {}, kParameterSetKey);
   for (const auto& [name, v] : set.rheology.all()) EXPECT_NEAR(set2.rheology[name], v.value, 1e-8 * std::abs(v.value));
   for (const auto& [name, v] : set.closure.all()) EXPECT_NEAR(set2.closure[name], v.value, 1e-8 * std::abs(v.value));
@@ -181,9 +170,10 @@ TEST(Calibrate, ShippedDemFitSetIsTheFitOfItsStoredPoints) {
   const fs::path dir = fs::temp_directory_path() / ("segflow_calibrate_shipped_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const std::string csv = std::string(SEGFLOW_SOURCE_DIR) + "/validation/fit/dem_calibration_points.csv";
-  const CliRun r = run_cli("calibrate --json --name dem-fit --points " + csv + " --out " + (dir / "refit").string());
-  ASSERT_EQ(r.status, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const CliResult r =
+      run_segflow_quiet("calibrate --json --name dem-fit --points " + csv + " --out " + (dir / "refit").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
   const ParameterSet& shipped = builtin_parameter_set("dem-fit");
   const ParameterSet refit = load_parameter_set((dir / "refit.toml").string(), "", {}, kParameterSetKey);
   for (const auto& [name, v] : refit.rheology.all())
@@ -203,8 +193,8 @@ TEST(Calibrate, ShippedDemFitSetIsTheFitOfItsStoredPoints) {
 TEST(Calibrate, RejectsBadInputWithExit2AndNoOutput) {
   const fs::path dir = fs::temp_directory_path() / ("segflow_calibrate_bad_" + std::to_string(getpid()));
   fs::create_directories(dir);
-  EXPECT_EQ(run_cli("calibrate --size-ratios 0.5,1.5 --out " + (dir / "x").string()).status, 2);
-  EXPECT_EQ(run_cli("calibrate --fix zz=1 --points nonexistent.csv --out " + (dir / "x").string()).status, 2);
+  EXPECT_EQ(run_segflow_quiet("calibrate --size-ratios 0.5,1.5 --out " + (dir / "x").string()).status, 2);
+  EXPECT_EQ(run_segflow_quiet("calibrate --fix zz=1 --points nonexistent.csv --out " + (dir / "x").string()).status, 2);
   EXPECT_FALSE(fs::exists(dir / "x.toml"));
   fs::remove_all(dir);
 }

@@ -15,6 +15,7 @@
 #include "io/hdf5_file.hpp"
 #include "models/rheology_fit.hpp"
 #include "models/rheology_functions.hpp"
+#include "tests/cli_run.hpp"
 
 namespace segflow {
 namespace {
@@ -184,20 +185,7 @@ TEST_F(FitIo, DemHdf5ErrorsNameFileAndDataset) {
 
 // --- the CLI ---------------------------------------------------------------------------------
 
-struct CliRun {
-  int status;
-  std::string out;
-};
-
-CliRun run_cli(const std::string& args, bool with_stderr = true) {
-  const std::string cmd = std::string(SEGFLOW_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WEXITSTATUS(st), out};
-}
+using test::CliResult;
 
 TEST_F(FitIo, CliWritesTableJsonAndPlot) {
   // Exact z, phi, T from known values: the table must carry them back.
@@ -218,9 +206,9 @@ TEST_F(FitIo, CliWritesTableJsonAndPlot) {
   }
   const std::string in = write("pts.csv", csv);
   const std::string prefix = (dir_ / "out").string();
-  const CliRun r = run_cli("fit --csv " + in + " --out " + prefix + " --json");
-  ASSERT_EQ(r.status, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const CliResult r = test::run_segflow("fit --csv " + in + " --out " + prefix + " --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
   EXPECT_NEAR(j["rheology"]["z_c"].get<double>(), 2.7, 1e-9);
   EXPECT_NEAR(j["rheology"]["n_T"].get<double>(), 0.9, 1e-9);
   EXPECT_EQ(j["fits"]["z"]["points"], 7);
@@ -236,32 +224,33 @@ TEST_F(FitIo, CliWritesTableJsonAndPlot) {
   EXPECT_NEAR(resolved["a_high"], 1.15, 1e-7);
   EXPECT_EQ(got.all().size(), rheology_param_specs().size());
   // --fit restricts, --set fixes.
-  const CliRun z = run_cli("fit --csv " + in + " --out " + prefix + " --fit z --set a_high=1 --json --no-plot");
-  ASSERT_EQ(z.status, 0) << z.out;
-  const auto jz = nlohmann::json::parse(z.out);
+  const CliResult z =
+      test::run_segflow("fit --csv " + in + " --out " + prefix + " --fit z --set a_high=1 --json --no-plot");
+  ASSERT_EQ(z.status, 0) << z.output;
+  const auto jz = nlohmann::json::parse(z.output);
   EXPECT_FALSE(jz["fits"].contains("phi"));
   EXPECT_EQ(jz["rheology"]["a_high"], 1.0);
 }
 
 TEST_F(FitIo, CliRejectsBadInputWithStatus2) {
   const std::string bad = write("bad.csv", "I,z\n0.1,2\n0.2,x\n");
-  CliRun r = run_cli("fit --csv " + bad + " --out " + (dir_ / "o").string());
+  CliResult r = test::run_segflow("fit --csv " + bad + " --out " + (dir_ / "o").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("bad.csv:3: column 'z'"), std::string::npos) << r.out;
+  EXPECT_NE(r.output.find("bad.csv:3: column 'z'"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "o.toml"));
-  r = run_cli("fit --csv " + write("two.csv", "I,z\n0.1,2\n0.7,1\n") + " --out " + (dir_ / "o").string());
+  r = test::run_segflow("fit --csv " + write("two.csv", "I,z\n0.1,2\n0.7,1\n") + " --out " + (dir_ / "o").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("need at least 3"), std::string::npos) << r.out;
-  r = run_cli("fit --dem " + (dir_ / "nothere.h5").string() + " --out " + (dir_ / "o").string());
+  EXPECT_NE(r.output.find("need at least 3"), std::string::npos) << r.output;
+  r = test::run_segflow("fit --dem " + (dir_ / "nothere.h5").string() + " --out " + (dir_ / "o").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("nothere.h5: no such file"), std::string::npos) << r.out;
-  r = run_cli("fit --out " + (dir_ / "o").string());
+  EXPECT_NE(r.output.find("nothere.h5: no such file"), std::string::npos) << r.output;
+  r = test::run_segflow("fit --out " + (dir_ / "o").string());
   EXPECT_EQ(r.status, 2);
-  r = run_cli("fit --csv " + bad + " --fit q");
+  r = test::run_segflow("fit --csv " + bad + " --fit q");
   EXPECT_EQ(r.status, 2);
-  r = run_cli("fit --csv " + bad + " --set zz=1");
+  r = test::run_segflow("fit --csv " + bad + " --set zz=1");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("unknown name 'zz'"), std::string::npos) << r.out;
+  EXPECT_NE(r.output.find("unknown name 'zz'"), std::string::npos) << r.output;
 }
 
 TEST_F(FitIo, CliFitsDemFiles) {
@@ -280,9 +269,9 @@ TEST_F(FitIo, CliFitsDemFiles) {
   }
   std::string args = "fit --fit T --json --no-plot --out " + (dir_ / "dem").string() + " --dem";
   for (const auto& f : files) args += " " + f;
-  const CliRun r = run_cli(args);
-  ASSERT_EQ(r.status, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const CliResult r = test::run_segflow(args);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
   EXPECT_NEAR(j["rheology"]["T0"].get<double>(), T0, 1e-9);
   EXPECT_NEAR(j["rheology"]["n_T"].get<double>(), n, 1e-9);
 }
@@ -291,14 +280,14 @@ TEST_F(FitIo, CliFitsDemFiles) {
 // so a change of the scene's HDF5 layout or definitions fails here.
 TEST_F(FitIo, ReadsARealShearCellRunLikeTheSceneSummary) {
   const std::string h5 = (dir_ / "real.h5").string();
-  const CliRun r = run_cli("dem --case " + std::string(SEGFLOW_CASES_DIR) +
-                           "/shear_cell_dem.toml --quiet --threads 1 --json --out " + h5 +
-                           " --set stiffness.factor=1e-4 shear.length_x=6 shear.length_z=5 shear.depth=12 "
-                           "shear.core_margin=3 shear.wall_velocity=2.0 shear.strain=9 shear.settle_strain=4 "
-                           "intruder.fit_from_strain=3 intruder.min_fit_strain=0.5",
-                           false);
-  ASSERT_EQ(r.status, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const CliResult r = test::run_segflow(
+      "dem --case " + std::string(SEGFLOW_CASES_DIR) + "/shear_cell_dem.toml --quiet --threads 1 --json --out " + h5 +
+          " --set stiffness.factor=1e-4 shear.length_x=6 shear.length_z=5 shear.depth=12 "
+          "shear.core_margin=3 shear.wall_velocity=2.0 shear.strain=9 shear.settle_strain=4 "
+          "intruder.fit_from_strain=3 intruder.min_fit_strain=0.5",
+      test::Stderr::dropped);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
   const RheologyData d = read_shear_cell_hdf5({h5});
   ASSERT_EQ(d.points.size(), 1u);
   const RheologyPoint& p = d.points[0];

@@ -11,26 +11,14 @@
 #include <sstream>
 
 #include "models/rank_table.hpp"
+#include "tests/cli_run.hpp"
 
 namespace segflow {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string out;
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(SEGFLOW_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WEXITSTATUS(st), out};
-}
+using test::CliResult;
 
 class RankCli : public ::testing::Test {
  protected:
@@ -64,9 +52,9 @@ TEST_F(RankCli, WritesRankingPointsJsonAndPngFromCsvAndDemReference) {
   const std::string csv = write("exp.csv", kTable);
   const std::string dem = std::string(SEGFLOW_SOURCE_DIR) + "/validation/tumbler_dem/dem_reference.json";
   const std::string out = (dir / "r").string();
-  const CliRun r = run_cli("rank " + csv + " " + dem + " --out " + out + " --bootstrap 500");
-  ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("the DEM drum has no baffle"), std::string::npos) << r.out;
+  const CliResult r = test::run_segflow("rank " + csv + " " + dem + " --out " + out + " --bootstrap 500");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("the DEM drum has no baffle"), std::string::npos) << r.output;
   // PNG signature.
   const std::string png = slurp("r.png");
   ASSERT_GT(png.size(), 1000u);
@@ -101,12 +89,16 @@ TEST_F(RankCli, ConvertsSweepCsvAndContinuumJsonOfTheSameCase) {
   // f/f_crit must match the run's own; with `--parameter-set thesis` it comes out 0.26 of it.
   const std::string set = " --set numerics.cells_across=8";
   const std::string sw = (dir / "sw.csv").string(), js = (dir / "j6.json").string();
-  ASSERT_EQ(run_cli("sweep --case tumbler --vary flow.rpm=6,12,18" + set + " --jobs 1 --quiet --no-plots --out " + sw).status, 0);
-  const CliRun j = run_cli("--case tumbler --set flow.rpm=6" + set + " --json --quiet --no-plots --out " +
-                           (dir / "j6.h5").string() + " > " + js);
-  ASSERT_EQ(j.status, 0) << j.out;
-  const CliRun r = run_cli("rank " + sw + " " + js + " --case tumbler" + set + " --out " + (dir / "r").string());
-  ASSERT_EQ(r.status, 0) << r.out;
+  ASSERT_EQ(test::run_segflow("sweep --case tumbler --vary flow.rpm=6,12,18" + set +
+                              " --jobs 1 --quiet --no-plots --out " + sw)
+                .status,
+            0);
+  const CliResult j = test::run_segflow("--case tumbler --set flow.rpm=6" + set + " --json --quiet --no-plots --out " +
+                                        (dir / "j6.h5").string() + " > " + js);
+  ASSERT_EQ(j.status, 0) << j.output;
+  const CliResult r =
+      test::run_segflow("rank " + sw + " " + js + " --case tumbler" + set + " --out " + (dir / "r").string());
+  ASSERT_EQ(r.status, 0) << r.output;
   const auto pts = read_rank_table((dir / "r_points.csv").string());
   ASSERT_EQ(pts.size(), 4u);
   const RankPoint &row6 = pts[0], &json6 = pts[3];
@@ -131,23 +123,27 @@ TEST_F(RankCli, BadInputExits2NamingFileLineAndWritesNothing) {
   std::string bad = kTable;
   bad.replace(bad.find("0.33,0.15,8"), 11, "0.33,0.15,-8");
   const std::string csv = write("bad.csv", bad);
-  const CliRun r = run_cli("rank " + csv + " --out " + (dir / "r").string());
-  EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.out.find(csv + ":3:13: 'rpm': value -8 is not allowed; expected 0 < rpm < 1e4"), std::string::npos) << r.out;
+  const CliResult r = test::run_segflow("rank " + csv + " --out " + (dir / "r").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(csv + ":3:13: 'rpm': value -8 is not allowed; expected 0 < rpm < 1e4"), std::string::npos)
+      << r.output;
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);  // only bad.csv
   // A sweep CSV without its case; a JSON that is no segflow output; too few points.
   const std::string sweep = write("s.csv", "flow.rpm,Froude,Peclet,ok,IS_steady\n6,0.001,10,1,0.3\n");
-  EXPECT_EQ(run_cli("rank " + sweep + " --out " + (dir / "r").string()).status, 2);
-  const CliRun j = run_cli("rank " + write("x.json", "{\"a\": 1}") + " --out " + (dir / "r").string());
+  EXPECT_EQ(test::run_segflow("rank " + sweep + " --out " + (dir / "r").string()).status, 2);
+  const CliResult j = test::run_segflow("rank " + write("x.json", "{\"a\": 1}") + " --out " + (dir / "r").string());
   EXPECT_EQ(j.status, 2);
-  EXPECT_NE(j.out.find("x.json: neither a `segflow --json` continuum summary"), std::string::npos) << j.out;
-  const CliRun few = run_cli("rank " + write("few.csv", kTable.substr(0, kTable.find("c,0.36"))) + " --out " +
-                             (dir / "r").string());
+  EXPECT_NE(j.output.find("x.json: neither a `segflow --json` continuum summary"), std::string::npos) << j.output;
+  const CliResult few = test::run_segflow("rank " + write("few.csv", kTable.substr(0, kTable.find("c,0.36"))) +
+                                          " --out " + (dir / "r").string());
   EXPECT_EQ(few.status, 2);
-  EXPECT_NE(few.out.find("2 measured point(s); a Spearman ranking needs at least 3"), std::string::npos) << few.out;
-  const CliRun set = run_cli("rank " + write("ok.csv", kTable) + " --parameter-set nosuch --out " + (dir / "r").string());
+  EXPECT_NE(few.output.find("2 measured point(s); a Spearman ranking needs at least 3"), std::string::npos)
+      << few.output;
+  const CliResult set =
+      test::run_segflow("rank " + write("ok.csv", kTable) + " --parameter-set nosuch --out " + (dir / "r").string());
   EXPECT_EQ(set.status, 2);
-  EXPECT_NE(set.out.find("unknown parameter set 'nosuch'; allowed: dem-fit, thesis"), std::string::npos) << set.out;
+  EXPECT_NE(set.output.find("unknown parameter set 'nosuch'; allowed: dem-fit, thesis"), std::string::npos)
+      << set.output;
   EXPECT_FALSE(fs::exists(dir / "r.csv"));
   EXPECT_FALSE(fs::exists(dir / "r.png"));
 }

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <string>
 
-#include "cli_run.hpp"
+#include "tests/cli_run.hpp"
 #include "core/case.hpp"
 #include "core/toml_depth.hpp"
 

@@ -3,7 +3,7 @@
 // Each must run or be refused at once, exit 2, with the reason.
 #include <chrono>
 
-#include "cli_run.hpp"
+#include "tests/cli_run.hpp"
 #include "core/resource_budget.hpp"
 
 namespace segflow {

@@ -3,7 +3,7 @@
 // each and its position; keys the user sets on the command line are still checked.
 #include <string>
 
-#include "cli_run.hpp"
+#include "tests/cli_run.hpp"
 #include "core/case.hpp"
 
 namespace segflow {

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli_run.hpp"
+#include "tests/cli_run.hpp"
 #include "core/case.hpp"
 
 namespace segflow::test {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "../shear_cell_fixture.hpp"
-#include "cli_run.hpp"
+#include "tests/cli_run.hpp"
 
 
 namespace segflow {

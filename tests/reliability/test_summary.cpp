@@ -1,5 +1,5 @@
 // Issue 11.7: the human summary printed the regime as one raw JSON blob (`regime (all) {...}`).
-#include "cli_run.hpp"
+#include "tests/cli_run.hpp"
 #include "io/readable_json.hpp"
 
 namespace segflow {

@@ -1,0 +1,84 @@
+// Runs the segflow executable from a test (any test group whose target defines SEGFLOW_BINARY):
+// exit status (or the signal that killed it) and output; a fresh directory per test.
+#pragma once
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+// Built with AddressSanitizer (which reserves terabytes of address space, so `ulimit -v` tests
+// cannot run, and which checks leaks itself).
+#if defined(__SANITIZE_ADDRESS__)
+#define SEGFLOW_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SEGFLOW_UNDER_ASAN 1
+#endif
+#endif
+
+namespace segflow::test {
+
+struct CliResult {
+  int status = -1;     // exit status; -1 when killed by a signal
+  int signal = 0;      // the signal, when killed
+  std::string output;  // stdout (+ stderr unless dropped)
+};
+
+// Runs a shell command and collects its output and how it ended.
+inline CliResult run_command(const std::string& cmd) {
+  CliResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
+  const int st = pclose(p);
+  if (WIFEXITED(st)) r.status = WEXITSTATUS(st);
+  if (WIFSIGNALED(st)) r.signal = WTERMSIG(st);  // `exec` makes segflow the shell itself
+  return r;
+}
+
+// The test target's segflow (SEGFLOW_BINARY) in `cwd`; `prefix` runs before the binary in the
+// same shell (ulimit, trap); `args` follow it. stderr is part of the output.
+inline CliResult run_segflow(const std::string& args, const std::filesystem::path& cwd,
+                             const std::string& prefix = "") {
+  return run_command("cd '" + cwd.string() + "' && " + prefix + " exec '" SEGFLOW_BINARY "' " + args + " 2>&1");
+}
+
+// The same from the test's working directory, with stderr kept in the output or dropped (for
+// tests that parse stdout as JSON while segflow may warn).
+enum class Stderr { kept, dropped };
+inline CliResult run_segflow(const std::string& args, Stderr err = Stderr::kept) {
+  return run_command("exec '" SEGFLOW_BINARY "' " + args + (err == Stderr::kept ? " 2>&1" : " 2>/dev/null"));
+}
+
+// A fresh directory per test, removed afterwards.
+class TempDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("segflow_rel_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::permissions(dir_, std::filesystem::perms::owner_all, std::filesystem::perm_options::add, ec);
+    std::filesystem::remove_all(dir_, ec);
+  }
+  std::vector<std::string> files() const {  // names in dir_, recursively, sorted
+    std::vector<std::string> out;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir_))
+      out.push_back(std::filesystem::relative(e.path(), dir_).string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  std::filesystem::path dir_;
+};
+
+}  // namespace segflow::test
