@@ -111,18 +111,15 @@ FitResult fit_density_prefactor(const RheologyData& data, const ParamValues& rhe
   return res;
 }
 
-FitResult fit_size_term(const RheologyData& data, const ParamValues& rheology, const FitOptions& opt,
-                        const ParamValues& size_fixed) {
-  const RheologyFunctions rf(rheology);
-  auto fixed_or = [&](const char* n, double dflt) {
-    return opt.fixed.has(n) ? opt.fixed[n] : size_fixed.has(n) ? size_fixed[n] : dflt;
-  };
-  const double phi0 = fixed_or("phi0", 0.74), m = fixed_or("lambda_power", 0.0);
-  struct Pt {
-    double I, r, s;  // s = sqrt(g d)
-  };
-  std::vector<Pt> pts;
-  Problem pr;
+namespace {
+
+struct SizePoint {
+  double I, r, s;  // s = sqrt(g d)
+};
+
+// The size-intruder points of `data`, checked, into the problem's data (x is the point's index).
+std::vector<SizePoint> size_points(const RheologyData& data, Problem& pr) {
+  std::vector<SizePoint> pts;
   for (const auto& p : data.points) {
     if (!std::isfinite(p.w_size) || !std::isfinite(p.I)) continue;
     if (!std::isfinite(p.size_ratio) || !(p.size_ratio > 0) || p.size_ratio > 1)
@@ -138,6 +135,41 @@ FitResult fit_size_term(const RheologyData& data, const ParamValues& rheology, c
     pr.sigma.push_back(p.w_size_err);
     pr.x_sigma.push_back(kNaN);
   }
+  return pts;
+}
+
+// The points' I and r, and the fitted curve w_size(r) at their mean I, for the plot.
+void add_size_curve(FitResult& res, const std::vector<SizePoint>& pts, const RheologyFunctions& rf, double phi0,
+                    double m) {
+  res.I.clear();
+  double I_mean = 0;
+  for (const auto& q : pts) {
+    res.I.push_back(q.I);
+    res.r.push_back(q.r);
+    I_mean += q.I / pts.size();
+  }
+  res.I_err.assign(pts.size(), kNaN);
+  res.plot_I = I_mean;
+  const Eigen::VectorXd p = Eigen::Vector4d(res.value("A"), res.value("C"), phi0, m);
+  const double s_mean = pts.front().s;
+  res.curve = [rf, p, I_mean, s_mean](double r) {
+    const RheologySizeTerm::Constants k{p[0], p[1], p[2], p[3]};
+    return s_mean * k.A * r * r * rf.z_times_I(I_mean) * std::sqrt(rf.T_bar(I_mean)) *
+           RheologySizeTerm::passage_factor(r, rf.phi(I_mean), k);
+  };
+}
+
+}  // namespace
+
+FitResult fit_size_term(const RheologyData& data, const ParamValues& rheology, const FitOptions& opt,
+                        const ParamValues& size_fixed) {
+  const RheologyFunctions rf(rheology);
+  auto fixed_or = [&](const char* n, double dflt) {
+    return opt.fixed.has(n) ? opt.fixed[n] : size_fixed.has(n) ? size_fixed[n] : dflt;
+  };
+  const double phi0 = fixed_or("phi0", 0.74), m = fixed_or("lambda_power", 0.0);
+  Problem pr;
+  const std::vector<SizePoint> pts = size_points(data, pr);
   pr.function = "size";
   pr.equation = "w_size = sqrt(g_n d) A lambda^-m r^2 z(I) I sqrt(T_bar(I)) [exp(-(r/L)^2) - exp(-(1/L)^2)], "
                 "L = (C phi0/phi(I))^(1/3) - 1, lambda = (phi0/phi(I))^(1/3) - 1";
@@ -147,7 +179,7 @@ FitResult fit_size_term(const RheologyData& data, const ParamValues& rheology, c
   pr.free = {!opt.fixed.has("A"), !opt.fixed.has("C"), false, false};
   if (opt.fixed.has("A")) pr.p0[0] = opt.fixed["A"];
   auto shape = [rf, pts](int i, const Eigen::VectorXd& p) {  // w_size / A
-    const Pt& q = pts[i];
+    const SizePoint& q = pts[i];
     const RheologySizeTerm::Constants k{1.0, p[1], p[2], p[3]};
     return q.s * q.r * q.r * rf.z_times_I(q.I) * std::sqrt(rf.T_bar(q.I)) *
            RheologySizeTerm::passage_factor(q.r, rf.phi(q.I), k);
@@ -179,22 +211,7 @@ FitResult fit_size_term(const RheologyData& data, const ParamValues& rheology, c
     pr.p0[0] = sxy / sxx;
   }
   FitResult res = solve(pr, opt);
-  res.I.clear();
-  double I_mean = 0;
-  for (const auto& q : pts) {
-    res.I.push_back(q.I);
-    res.r.push_back(q.r);
-    I_mean += q.I / pts.size();
-  }
-  res.I_err.assign(pts.size(), kNaN);
-  res.plot_I = I_mean;
-  const Eigen::VectorXd p = Eigen::Vector4d(res.value("A"), res.value("C"), phi0, m);
-  const double s_mean = pts.front().s;
-  res.curve = [rf, p, I_mean, s_mean](double r) {
-    const RheologySizeTerm::Constants k{p[0], p[1], p[2], p[3]};
-    return s_mean * k.A * r * r * rf.z_times_I(I_mean) * std::sqrt(rf.T_bar(I_mean)) *
-           RheologySizeTerm::passage_factor(r, rf.phi(I_mean), k);
-  };
+  add_size_curve(res, pts, rf, phi0, m);
   res.equation += " (z, phi, T_bar from [rheology]: z_c = " + num(rf.z_c()) + ", phi_max = " + num(rf.phi_max()) +
                   "; SEs exclude their uncertainty)";
   return res;

@@ -145,7 +145,15 @@ StreamtubeGrid::Source StreamtubeGrid::locate(double x, double y) const {
 }
 
 void StreamtubeGrid::build_layer() {
-  const std::size_t M = ny_, r = nb_ / M;  // r columns per tube crossing
+  layer_columns();
+  layer_areas();
+  layer_faces();
+  layer_conductances();
+}
+
+// Column faces and centres, the streamlines, and the cells per column with their offsets.
+void StreamtubeGrid::layer_columns() {
+  const std::size_t M = ny_;
   xi_f_.resize(nx_ + 1);
   for (std::size_t i = 0; i <= nx_; ++i) xi_f_[i] = (static_cast<double>(i) - static_cast<double>(nb_)) / static_cast<double>(nb_);
   xi_c_.resize(nx_);
@@ -162,16 +170,6 @@ void StreamtubeGrid::build_layer() {
     u_f_[t] = static_cast<double>(M - t) / static_cast<double>(M);
     s_f_[t] = ex_.thin() ? 1.0 - u_f_[t] * u_f_[t] : ex_.s_bottom(u_f_[t]);
   }
-  // Column face i at |xi| = q / nb: the layer bottom there is s_b = 1 - xi^2, which is exactly
-  // s_{M - q/r} when the face is a crossing. Tubes present at the face: t r < nb - q.
-  auto q_of = [&](std::size_t i) { return i <= nb_ ? nb_ - i : i - nb_; };
-  auto s_bottom = [&](std::size_t i) {
-    const std::size_t q = q_of(i);
-    if (q % r == 0) return s_f_[M - q / r];
-    const double x = static_cast<double>(q) / static_cast<double>(nb_);
-    return ex_.thin() ? 1.0 - x * x : ex_.s_bottom(x);
-  };
-  auto tubes_at_face = [&](std::size_t i) { return (nb_ - q_of(i) + r - 1) / r; };
   ncol_.resize(nx_);
   off_.resize(nx_ + 1);
   off_[0] = 0;
@@ -180,9 +178,21 @@ void StreamtubeGrid::build_layer() {
     off_[i + 1] = off_[i] + ncol_[i];
   }
   n_layer_ = off_[nx_];
+}
 
-  // Exact areas: the region between two streamlines is the difference of two clipped
-  // semicircle integrals, delta0 L int sqrt(max(0, a^2 - xi^2)) dxi with a^2 = 1 - s.
+// Column face i at |xi| = q / nb: the layer bottom there is s_b = 1 - xi^2, which is exactly
+// s_{M - q/r} when the face is a crossing.
+double StreamtubeGrid::face_bottom(std::size_t i) const {
+  const std::size_t M = ny_, r = nb_ / M;
+  const std::size_t q = face_offset(i);
+  if (q % r == 0) return s_f_[M - q / r];
+  const double x = static_cast<double>(q) / static_cast<double>(nb_);
+  return ex_.thin() ? 1.0 - x * x : ex_.s_bottom(x);
+}
+
+// Exact areas: the region between two streamlines is the difference of two clipped
+// semicircle integrals, delta0 L int sqrt(max(0, a^2 - xi^2)) dxi with a^2 = 1 - s.
+void StreamtubeGrid::layer_areas() {
   auto clipped = [](double lo, double hi, double a) {
     if (!(a > 0.0)) return 0.0;
     const double a2 = a * a;
@@ -203,8 +213,11 @@ void StreamtubeGrid::build_layer() {
                      : cell_area_numeric(xi_f_[i], xi_f_[i + 1], t);
       if (!(cell_measure_[cell(i, j)] > 0.0)) throw std::logic_error("tumbler: empty streamtube cell");
     }
+}
 
-  // Column faces: psi flux of tube t through face i is (omega L / 2) (min(s_{t+1}, s_b) - s_t).
+// Column faces: psi flux of tube t through face i is (omega L / 2) (min(s_{t+1}, s_b) - s_t);
+// the bottom of column i: psi flux up into the cut cell, (omega L / 2) (s_b(xi_{i+1}) - s_b(xi_i)).
+void StreamtubeGrid::layer_faces() {
   U_.clear();
   xf_up_.clear();
   left_face_.assign(n_layer_, kNone);
@@ -215,7 +228,7 @@ void StreamtubeGrid::build_layer() {
   for (std::size_t i = 1; i < nx_; ++i) {
     const std::size_t m = tubes_at_face(i);
     if (m > std::min(ncol_[i - 1], ncol_[i])) throw std::logic_error("tumbler: streamtube face without two cells");
-    const double sb = s_bottom(i);
+    const double sb = face_bottom(i);
     for (std::size_t t = 0; t < m; ++t) {
       const std::size_t up = cell(i - 1, ncol_[i - 1] - 1 - t), dn = cell(i, ncol_[i] - 1 - t);
       const std::size_t f = U_.size();
@@ -226,12 +239,13 @@ void StreamtubeGrid::build_layer() {
       up_cell_[dn] = up;
     }
   }
-  // Bottom of column i: psi flux up into the cut cell, (omega L / 2) (s_b(xi_{i+1}) - s_b(xi_i)).
   Vb_.resize(nx_);
-  for (std::size_t i = 0; i < nx_; ++i) Vb_[i] = k_psi * (s_bottom(i + 1) - s_bottom(i));
+  for (std::size_t i = 0; i < nx_; ++i) Vb_[i] = k_psi * (face_bottom(i + 1) - face_bottom(i));
+}
 
-  // Diffusion across face j of column i: D int dxi / dy(xi), dy the distance between the
-  // centres of the two cells at the same xi (Gauss-Legendre, 4 points).
+// Diffusion across face j of column i: D int dxi / dy(xi), dy the distance between the
+// centres of the two cells at the same xi (Gauss-Legendre, 4 points).
+void StreamtubeGrid::layer_conductances() {
   static const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
   static const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
   K_face_.assign(n_layer_ + nx_, 0.0);

@@ -105,7 +105,16 @@ class StreamtubeGrid {
   const std::vector<double>& band_edge_angle() const { return phi_face_; }
 
  private:
-  void build_layer();
+  void build_layer();  // the steps below, in order
+  void layer_columns();
+  void layer_areas();
+  void layer_faces();
+  void layer_conductances();
+  // Column face i: its distance q = |i - nb| from the centre in face steps, the layer bottom s_b
+  // there, and the tubes present (those with t r < nb - q, r columns per tube crossing).
+  std::size_t face_offset(std::size_t i) const { return i <= nb_ ? nb_ - i : i - nb_; }
+  double face_bottom(std::size_t i) const;
+  std::size_t tubes_at_face(std::size_t i) const { return (nb_ - face_offset(i) + nb_ / ny_ - 1) / (nb_ / ny_); }
   void build_bands();
   double cell_area_numeric(double xi0, double xi1, std::size_t t) const;
 
