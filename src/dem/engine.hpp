@@ -155,6 +155,7 @@ class Engine {
   Vec3& position(int i) { return x_[i]; }
   Vec3& velocity(int i) { return v_[i]; }
   Vec3& angular_velocity(int i) { return w_[i]; }
+  Vec3& force(int i) { return f_[i]; }  // a replayed state's (SceneContext::replay)
   MotionGroup& motion_group(int g) { return groups_[g]; }
   const MotionGroup& motion_group(int g) const { return groups_[g]; }
   const std::vector<Vec3>& external_forces() const { return f_ext_; }

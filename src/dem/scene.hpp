@@ -23,11 +23,13 @@ struct SceneContext {
   // numbers for its drive and measurements (`layout`); returning true ends the run there with an
   // empty summary. The LAMMPS export reads the built scene this way (src/dem/lammps).
   std::function<bool(const Engine&, const nlohmann::json& layout)> built;
-  // Replay mode (scenes that support it: tumbler): once built, the scene takes no step; it asks
-  // `replay` for each state to measure in turn, loaded into the engine's particles (same
-  // indices), with t its time since the drive started. The first state is the one at the start
-  // of the drive (the settled bed); false = no more states. The LAMMPS import measures dumps so,
-  // with the scene's own measurement code.
+  // Replay mode (scenes that support it: tumbler, shear_cell): once built, the scene takes no
+  // step; it asks `replay` for each state to measure in turn, loaded into the engine's particles
+  // (same indices: positions, velocities, spins and forces), with t its time since the drive
+  // started. The first state is the one at the start of the drive (the drum: the settled bed;
+  // the shear cell: the built cell); false = no more states. The LAMMPS import measures dumps so,
+  // with the scene's own measurement code. What a replayed state lacks (the contact history) is
+  // said where a scene measures it (shear_cell/record.hpp).
   std::function<bool(Engine&, double& t)> replay;
 };
 

@@ -69,15 +69,21 @@ TEST(SceneRestart, ShearCellContinuesBitForBitThroughCompactionAndShear) {
   std::filesystem::remove(ck2);
 }
 
+// With a baffle (4 phase bins) and the layer averaged from the start, so that the layer sums and
+// the phase averages accumulate on both sides of the stop.
 TEST(SceneRestart, TumblerContinuesBitForBit) {
   const std::vector<std::string> drum = {"tumbler.particles=300", "tumbler.radius=8", "tumbler.settle_time=0.05",
-                                         "stiffness.factor=1e-3"};
+                                         "stiffness.factor=1e-3", "tumbler.layer_from_revolution=0",
+                                         "tumbler.baffle=true", "tumbler.phase_bins=4"};
   const auto straight = run("tumbler_dem.toml", with(drum, "tumbler.revolutions=0.1"), 1, "", "");
   const std::string ck = tmp("tb.h5");
   run("tumbler_dem.toml", with(drum, "tumbler.revolutions=0.063"), 2, "", ck);
   const auto b = run("tumbler_dem.toml", with(drum, "tumbler.revolutions=0.1"), 1, ck, "");
   EXPECT_EQ(b.dump(), straight.dump());
   EXPECT_GT(straight.at("IS_final").get<double>(), 0.0);
+  double phase_samples = 0;  // samples binned by phase over the whole run: all of them
+  for (const auto& n : straight.at("phase").at("samples")) phase_samples += n.get<double>();
+  EXPECT_GE(phase_samples, 4.0);
   std::filesystem::remove(ck);
 }
 

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <thread>
 
-#include "cli_run.hpp"
+#include "tests/cli_run.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
 
@@ -90,6 +90,23 @@ TEST_F(Outputs, DemDestinationsAreCheckedBeforeTheRun) {
   r = test::run_segflow("dem --case shear_box_bench_dem --quiet --out d/x.h5 --checkpoint /proc/ck.h5", dir_);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--checkpoint"), std::string::npos) << r.output;
+  EXPECT_EQ(files(), Strings{"d"});
+}
+
+// The scenes' own output keys too: refused at the key, before the shear (minutes at the default
+// strain) or the compression starts.
+TEST_F(Outputs, DemSceneOutputKeysAreCheckedBeforeTheRun) {
+  fs::create_directory(dir_ / "d");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = test::run_segflow("dem --case shear_cell_dem --quiet --out x.h5 --set shear.series_csv='\"d\"'", dir_);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("shear.series_csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("existing directory"), std::string::npos) << r.output;
+  r = test::run_segflow("dem --case shear_box_bench_dem --quiet --out x.h5 --set shear_box.lammps_data='\"/proc/x.data\"'",
+                        dir_);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("shear_box.lammps_data"), std::string::npos) << r.output;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
   EXPECT_EQ(files(), Strings{"d"});
 }
 

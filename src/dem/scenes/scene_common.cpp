@@ -1,5 +1,7 @@
 #include "dem/scenes/scene_common.hpp"
 
+#include "io/atomic_file.hpp"
+
 #include <cmath>
 
 #include "dem/dem_case.hpp"
@@ -52,6 +54,25 @@ Material material_like(const Case& c, const std::string& t) {
   if (m.wet && c.str("dem.bridge_law") == "none")
     c.fail(t + ".wet", "wet particles need a liquid-bridge law: set dem.bridge_law (e.g. \"mikami\")");
   return m;
+}
+
+SceneMaterials scene_materials(const Case& c, const std::string& second_table) {
+  const double factor = c.real("stiffness.factor");
+  SceneMaterials m;
+  m.first = apply_stiffness(material_from(c, "material"), factor);
+  m.second = apply_stiffness(material_like(c, second_table), factor);
+  m.wall = m.first;
+  m.wall.name = "wall";
+  return m;
+}
+
+void check_output_key(const Case& c, const std::string& key) {
+  if (c.str(key).empty()) return;
+  try {
+    check_destination(c.str(key), key);
+  } catch (const InputError& e) {
+    c.fail(key, e.what());
+  }
 }
 
 }  // namespace segflow::dem::scenes

@@ -37,6 +37,17 @@ Material apply_stiffness(Material m, double factor);
 void declare_material_table(Schema& s, const std::string& table, const std::string& what);
 Material material_like(const Case& c, const std::string& table);
 
+// A scene's materials with stiffness.factor applied: [material], a second table whose unset keys
+// fall back to it (material_like), and the particle walls (as [material], named "wall").
+struct SceneMaterials {
+  Material first, second, wall;
+};
+SceneMaterials scene_materials(const Case& c, const std::string& second_table);
+
+// A scene's optional output file named by a case key ("" = none), checked before any work: a
+// directory, a missing or unwritable folder is refused at the key's position (exit 2).
+void check_output_key(const Case& c, const std::string& key);
+
 // Polydisperse diameter: uniform in d (1 - p, 1 + p).
 inline double draw_diameter(Rng& rng, double d, double p) { return d * (1.0 + p * (2.0 * rng.uniform() - 1.0)); }
 

@@ -8,13 +8,16 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
-#include <fstream>
+#include <memory>
 #include <random>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "dem/checkpoint.hpp"
 #include "dem/dem_case.hpp"
 #include "dem/scene.hpp"
+#include "dem/scenes/scene_common.hpp"
+#include "io/atomic_file.hpp"
 #include "io/progress.hpp"
 
 namespace segflow::dem {
@@ -43,35 +46,51 @@ struct Rng {
   double operator()() { return (g() >> 11) * 0x1.0p-53; }  // standard-specified bits
 };
 
-nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
-  const Material m = material_from(c);
+// The built box: the bottom wall layer frozen, the top one sliding (motion group gtop), the free
+// particles on a jittered lattice between them.
+struct Box {
+  std::unique_ptr<Engine> eng;
+  Domain dom;
+  Material m;
+  MotionGroup top;
+  int gtop = -1, n = 0;
+  double d = 0, L = 0;
+  std::vector<int> type;  // LAMMPS atom type per particle: 1 free, 2 bottom wall, 3 top wall
+  std::vector<std::string> warnings;
+};
+
+Box build_box(const Case& c) {
+  Box b;
+  b.m = material_from(c);
+  const Material& m = b.m;
   EngineConfig cfg = engine_config_from(c);
   cfg.gravity = {};
   if (c.real("shear_box.skin") > 0.0) cfg.skin = c.real("shear_box.skin");  // the older key, kept
   cfg.v_char = std::max(c.real("shear_box.wall_speed"), c.real("shear_box.initial_speed"));
-  const int n = static_cast<int>(c.integer("shear_box.n"));
-  const double d = c.real("particle.d"), phi = c.real("shear_box.phi");
+  const int n = b.n = static_cast<int>(c.integer("shear_box.n"));
+  const double d = b.d = c.real("particle.d"), phi = c.real("shear_box.phi");
   const double poly = c.real("shear_box.polydispersity");
   const double a = d * std::cbrt(M_PI / (6.0 * phi));  // lattice spacing
-  const double L = n * a;
-  Domain dom;
+  const double L = b.L = n * a;
+  Domain& dom = b.dom;
   dom.lo = {0, 0, -a};
   dom.hi = {L, L, (n + 2) * a};
   dom.periodic = {true, true, false};
-  Engine eng(dom, {m}, cfg);
-  MotionGroup top;
+  b.eng = std::make_unique<Engine>(dom, std::vector<Material>{m}, cfg);
+  Engine& eng = *b.eng;
+  MotionGroup& top = b.top;
   top.velocity = {c.real("shear_box.wall_speed"), 0, 0};
-  const int gtop = eng.add_motion_group(top);
+  b.gtop = eng.add_motion_group(top);
   Rng rng(static_cast<std::uint64_t>(c.integer("shear_box.seed")));
   const double v0 = c.real("shear_box.initial_speed");
-  std::vector<int> type;
+  std::vector<int>& type = b.type;
   for (int layer = 0; layer < 2; ++layer)  // wall layers of diameter d
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         const double z = layer == 0 ? 0.0 : (n + 1) * a;
         const int p = eng.add_particle({(i + 0.5) * a, (j + 0.5) * a, z}, 0.5 * d, 0);
         if (layer == 0) eng.set_motion(p, Motion::Frozen);
-        else eng.set_motion(p, Motion::Prescribed, gtop);
+        else eng.set_motion(p, Motion::Prescribed, b.gtop);
         eng.velocity(p) = layer == 0 ? Vec3{} : top.velocity;
         type.push_back(layer == 0 ? 2 : 3);
       }
@@ -86,68 +105,89 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
         eng.add_particle(x, 0.5 * di, 0, v);
         type.push_back(1);
       }
-  const auto warnings = eng.initialize();
+  b.warnings = eng.initialize();
+  return b;
+}
 
-  // Preparation (untimed): lower the top layer, still sliding, until the free particles fill the
-  // gap between the layer centres minus one diameter at phi_target.
+// Preparation (untimed): lower the top layer, still sliding, until the free particles fill the
+// gap between the layer centres minus one diameter at phi_target. A restart continues where that
+// run stopped, with no preparation. Returns the steps taken.
+long compress(const Case& c, const SceneContext& ctx, Box& b) {
+  Engine& eng = *b.eng;
+  const int n = b.n, gtop = b.gtop;
   double vol = 0.0;
   for (std::size_t i = 2 * n * n; i < eng.size(); ++i) vol += 4.0 / 3.0 * M_PI * std::pow(eng.radii()[i], 3);
-  const double z_top = vol / (c.real("shear_box.phi_target") * L * L) + d;
+  const double z_top = vol / (c.real("shear_box.phi_target") * b.L * b.L) + b.d;
   const int first_top = n * n;
   long prep_steps = 0;
   if (!ctx.restart_from.empty()) {
-    read_checkpoint(eng, ctx.restart_from);  // continues where that run stopped: no preparation
-  } else {
-    // Refuse a compression that would take longer than the timed run could ever matter for.
-    const double v_c = c.real("shear_box.compress_speed");
-    const double dz = std::max(0.0, eng.positions()[first_top].z - z_top);
-    const double n_prep = dz / v_c / eng.dt();
-    constexpr double kMaxPrep = 2.0e6;
-    if (n_prep > kMaxPrep)
-      c.fail("shear_box.compress_speed", "compressing " + std::to_string(dz) + " m at this speed takes " +
-                                             std::to_string(static_cast<long>(n_prep)) + " steps (limit " +
-                                             std::to_string(static_cast<long>(kMaxPrep)) + "): use at least " +
-                                             std::to_string(dz / kMaxPrep / eng.dt()) + " m/s");
-    eng.motion_group(gtop).velocity = {top.velocity.x, 0, -v_c};
+    read_checkpoint(eng, ctx.restart_from);
+    return 0;
   }
-  while (ctx.restart_from.empty() && eng.positions()[first_top].z > z_top) {
+  // Refuse a compression that would take longer than the timed run could ever matter for.
+  const double v_c = c.real("shear_box.compress_speed");
+  const double dz = std::max(0.0, eng.positions()[first_top].z - z_top);
+  const double n_prep = dz / v_c / eng.dt();
+  constexpr double kMaxPrep = 2.0e6;
+  if (n_prep > kMaxPrep)
+    c.fail("shear_box.compress_speed", "compressing " + std::to_string(dz) + " m at this speed takes " +
+                                           std::to_string(static_cast<long>(n_prep)) + " steps (limit " +
+                                           std::to_string(static_cast<long>(kMaxPrep)) + "): use at least " +
+                                           std::to_string(dz / kMaxPrep / eng.dt()) + " m/s");
+  eng.motion_group(gtop).velocity = {b.top.velocity.x, 0, -v_c};
+  while (eng.positions()[first_top].z > z_top) {
     eng.step();
     if (++prep_steps > 10000000) throw NumericalError("shear_box: compression did not finish");
   }
-  if (ctx.restart_from.empty()) eng.motion_group(gtop).velocity = top.velocity;
+  eng.motion_group(gtop).velocity = b.top.velocity;
+  return prep_steps;
+}
 
-  const std::string data = c.str("shear_box.lammps_data");
-  if (!data.empty()) {
-    std::ofstream f(data);
-    if (!f) throw InputError(c.where("shear_box.lammps_data"), "shear_box.lammps_data", "cannot write '" + data + "'");
-    f.precision(17);
-    f << "segflow shear_box benchmark: same initial state as `segflow dem`\n\n"
-      << eng.size() << " atoms\n3 atom types\n\n"
-      << dom.lo.x << " " << dom.hi.x << " xlo xhi\n" << dom.lo.y << " " << dom.hi.y << " ylo yhi\n"
-      << dom.lo.z << " " << dom.hi.z << " zlo zhi\n\nAtoms # sphere\n\n";
-    for (std::size_t i = 0; i < eng.size(); ++i) {
-      const Vec3& x = eng.positions()[i];
-      f << i + 1 << " " << type[i] << " " << 2 * eng.radii()[i] << " " << m.rho << " " << x.x << " "
-        << x.y << " " << x.z << "\n";
-    }
-    f << "\nVelocities\n\n";
-    for (std::size_t i = 0; i < eng.size(); ++i) {
-      const Vec3& v = eng.velocities()[i];
-      const Vec3& w = eng.angular_velocities()[i];
-      f << i + 1 << " " << v.x << " " << v.y << " " << v.z << " " << w.x << " " << w.y << " " << w.z << "\n";
-    }
-    std::ofstream vars(data + ".vars");
-    vars.precision(17);
-    vars << "variable E equal " << m.E << "\nvariable nu equal " << m.nu << "\nvariable mu equal " << m.mu
-         << "\nvariable dt equal " << eng.dt() << "\nvariable skin equal " << eng.skin()
-         << "\nvariable U equal " << top.velocity.x << "\nvariable steps equal " << c.integer("shear_box.steps")
-         << "\n";
+// The same initial state as a LAMMPS data file, and the run's numbers as LAMMPS variables in
+// DATA.vars; each written whole or not at all.
+void write_lammps_data(const Case& c, const Box& b, const std::string& data) {
+  const Engine& eng = *b.eng;
+  const Material& m = b.m;
+  const Domain& dom = b.dom;
+  std::ostringstream f;
+  f.precision(17);
+  f << "segflow shear_box benchmark: same initial state as `segflow dem`\n\n"
+    << eng.size() << " atoms\n3 atom types\n\n"
+    << dom.lo.x << " " << dom.hi.x << " xlo xhi\n" << dom.lo.y << " " << dom.hi.y << " ylo yhi\n"
+    << dom.lo.z << " " << dom.hi.z << " zlo zhi\n\nAtoms # sphere\n\n";
+  for (std::size_t i = 0; i < eng.size(); ++i) {
+    const Vec3& x = eng.positions()[i];
+    f << i + 1 << " " << b.type[i] << " " << 2 * eng.radii()[i] << " " << m.rho << " " << x.x << " "
+      << x.y << " " << x.z << "\n";
   }
+  f << "\nVelocities\n\n";
+  for (std::size_t i = 0; i < eng.size(); ++i) {
+    const Vec3& v = eng.velocities()[i];
+    const Vec3& w = eng.angular_velocities()[i];
+    f << i + 1 << " " << v.x << " " << v.y << " " << v.z << " " << w.x << " " << w.y << " " << w.z << "\n";
+  }
+  std::ostringstream vars;
+  vars.precision(17);
+  vars << "variable E equal " << m.E << "\nvariable nu equal " << m.nu << "\nvariable mu equal " << m.mu
+       << "\nvariable dt equal " << eng.dt() << "\nvariable skin equal " << eng.skin()
+       << "\nvariable U equal " << b.top.velocity.x << "\nvariable steps equal " << c.integer("shear_box.steps")
+       << "\n";
+  write_text_atomically(data, f.str());  // a full disk is exit 3 and leaves no file
+  write_text_atomically(data + ".vars", vars.str());
+}
 
-  const long steps = c.integer("shear_box.steps");
+// The timed run: wall and CPU time (all threads), and the contact and rebuild counts at its start.
+struct Timing {
+  double wall = 0, cpu = 0;
+  std::size_t contacts_start = 0;
+  long rebuilds_start = 0;
+};
+
+Timing timed_run(Engine& eng, long steps, const SceneContext& ctx) {
+  Timing tm;
   ProgressBar bar("dem shear_box", ctx.progress);
-  const std::size_t contacts_start = eng.contact_count();
-  const long rebuilds_start = eng.rebuild_count();
+  tm.contacts_start = eng.contact_count();
+  tm.rebuilds_start = eng.rebuild_count();
   eng.reset_timers();
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
@@ -157,15 +197,14 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
     bar.update(static_cast<double>(s + chunk) / steps, std::to_string(eng.contact_count()) + " contacts");
   }
   bar.finish();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;  // all threads
-  if (!ctx.checkpoint_to.empty()) write_checkpoint(eng, ctx.checkpoint_to);
+  tm.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  tm.cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;  // all threads
+  return tm;
+}
 
-  std::vector<double> xs;
-  for (const auto& x : eng.positions()) xs.insert(xs.end(), {x.x, x.y, x.z});
-  out.write("/shear_box/x", xs, eng.size(), 3, "m", "final positions");
-  out.attr("/shear_box", "time", eng.time());
-  out.attr("/shear_box", "step", eng.step_count());
+nlohmann::json summary(const Box& b, const Timing& tm, long steps, long prep_steps) {
+  const Engine& eng = *b.eng;
+  const int n = b.n;
   nlohmann::json j;
   j["particles"] = eng.size();
   j["free_particles"] = n * n * n;
@@ -174,23 +213,42 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   j["skin"] = eng.skin();
   j["threads"] = omp_get_max_threads();
   j["mean_threads"] = eng.timers().force_passes > 0 ? eng.timers().force_pass_threads / eng.timers().force_passes : 1.0;
-  j["wall_time"] = wall;
-  j["particle_steps_per_s"] = static_cast<double>(eng.size()) * steps / wall;
+  j["wall_time"] = tm.wall;
+  j["particle_steps_per_s"] = static_cast<double>(eng.size()) * steps / tm.wall;
   j["prep_steps"] = prep_steps;
-  j["contacts_start"] = contacts_start;
+  j["contacts_start"] = tm.contacts_start;
   j["contacts_final"] = eng.contact_count();
   j["pair_list_final"] = eng.pair_list_size();
-  j["neighbour_rebuilds"] = eng.rebuild_count() - rebuilds_start;
+  j["neighbour_rebuilds"] = eng.rebuild_count() - tm.rebuilds_start;
   const auto& t = eng.timers();
   j["time_split"] = {{"neighbour", t.neighbour}, {"pair_forces", t.pair_forces},
                      {"reduce_walls", t.reduce}, {"integrate", t.integrate}};
-  const Vec3 ft = eng.motion_group(gtop).force;
+  const Vec3 ft = eng.motion_group(b.gtop).force;
   j["wall_force_top"] = {ft.x, ft.y, ft.z};
-  j["cpu_time"] = cpu;
-  j["particle_steps_per_cpu_s"] = static_cast<double>(eng.size()) * steps / cpu;
+  j["cpu_time"] = tm.cpu;
+  j["particle_steps_per_cpu_s"] = static_cast<double>(eng.size()) * steps / tm.cpu;
   j["units"] = {{"wall_time", "s"}, {"dt", "s"}, {"skin", "m"}, {"particle_steps_per_s", "1/s"}};
-  j["warnings"] = warnings;
+  j["warnings"] = b.warnings;
   return j;
+}
+
+nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
+  scenes::check_output_key(c, "shear_box.lammps_data");
+  Box b = build_box(c);
+  Engine& eng = *b.eng;
+  const long prep_steps = compress(c, ctx, b);
+  const std::string data = c.str("shear_box.lammps_data");
+  if (!data.empty()) write_lammps_data(c, b, data);
+  const long steps = c.integer("shear_box.steps");
+  const Timing tm = timed_run(eng, steps, ctx);
+  if (!ctx.checkpoint_to.empty()) write_checkpoint(eng, ctx.checkpoint_to);
+
+  std::vector<double> xs;
+  for (const auto& x : eng.positions()) xs.insert(xs.end(), {x.x, x.y, x.z});
+  out.write("/shear_box/x", xs, eng.size(), 3, "m", "final positions");
+  out.attr("/shear_box", "time", eng.time());
+  out.attr("/shear_box", "step", eng.step_count());
+  return summary(b, tm, steps, prep_steps);
 }
 
 // Scene::validate left empty: no cross-key checks for this scene.

@@ -13,9 +13,13 @@
 // batch-means standard error (attributes steady_mean / steady_se, and the JSON).
 // The phases of a run live in src/dem/scenes/shear_cell/: spec (read the case), build (plan the
 // lattices, build the cell), record (the series and one sample), drive (compaction, then shear,
-// sampling), report (steady window, fits, HDF5, JSON). A checkpoint keeps the Record and the lid
-// control with the engine, so a restarted run continues every series.
+// sampling; or the replay of given states), report (steady window, fits, HDF5, JSON). A
+// checkpoint keeps the Record and the lid control with the engine, so a restarted run continues
+// every series. In replay mode (SceneContext::replay) the LAMMPS import measures dumps with this
+// same code.
 #include <chrono>
+#include <cmath>
+#include <stdexcept>
 
 #include "dem/checkpoint.hpp"
 #include "dem/dem_case.hpp"
@@ -80,8 +84,31 @@ void declare(Schema& s) {
   declare_stiffness(s);
 }
 
+// The stepped run: from the built cell (a first sample) or from a checkpoint (its series), then
+// compaction and shear, and the checkpoint of the last regular sample.
+void step(Cell& cell, const Spec& sp, const Plan& g, const Schedule& sc, LidControl& lc, Record& rec,
+          const SceneContext& ctx) {
+  if (!ctx.restart_from.empty()) {  // continue the run (and its series) where the checkpoint left it
+    const SceneState st = read_checkpoint(*cell.eng, ctx.restart_from);
+    if (!st.count("shear_cell"))
+      throw InputError("checkpoint '" + ctx.restart_from + "' holds no shear_cell scene state");
+    rec.load(st);
+    lc.load(st, cell, sp);
+  } else {
+    sample(cell, sp, g, cell.eng->time(), sc.t_settle, rec);
+  }
+  const Record regular = drive(cell, sp, g, sc, lc, rec, ctx);
+  if (!ctx.checkpoint_to.empty()) {
+    SceneState st{{"shear_cell", {1.0}}};
+    regular.save(st);
+    lc.save(st);
+    write_checkpoint(*cell.eng, ctx.checkpoint_to, st);
+  }
+}
+
 nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   const auto wall_t0 = std::chrono::steady_clock::now();
+  check_output_key(c, "shear.series_csv");
   const Spec sp = read_spec(c);
   const Plan g = plan_cell(sp);
   Cell cell = build_cell(c, sp, g);
@@ -99,21 +126,13 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
                                          {"intruder_force", sp.f_intr}, {"core_margin", sp.margin}, {"bin_width", rec.bw},
                                          {"wall_diameter", g.dw}}))
     return {};
-  if (!ctx.restart_from.empty()) {  // continue the run (and its series) where the checkpoint left it
-    const SceneState st = read_checkpoint(*cell.eng, ctx.restart_from);
-    if (!st.count("shear_cell"))
-      throw InputError("checkpoint '" + ctx.restart_from + "' holds no shear_cell scene state");
-    rec.load(st);
-    lc.load(st, cell, sp);
+  long replayed = 0;
+  if (ctx.replay) {
+    if (!ctx.restart_from.empty()) throw std::logic_error("shear_cell: replay and restart exclude each other");
+    replayed = replay(cell, sp, g, sc, lc, rec, ctx);
+    if (replayed == 0) throw InputError("shear_cell replay: no state to measure");
   } else {
-    sample(cell, sp, g, sc.t_settle, rec);
-  }
-  const Record regular = drive(cell, sp, g, sc, lc, rec, ctx);
-  if (!ctx.checkpoint_to.empty()) {
-    SceneState st{{"shear_cell", {1.0}}};
-    regular.save(st);
-    lc.save(st);
-    write_checkpoint(*cell.eng, ctx.checkpoint_to, st);
+    step(cell, sp, g, sc, lc, rec, ctx);
   }
 
   const double t_steady = steady_start(rec, sp, sc, lc);
@@ -133,6 +152,11 @@ nlohmann::json run(const Case& c, const SceneContext& ctx, Hdf5File& out) {
   summary_segregation(j, c, sp, fit);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0).count();
   summary_run(j, cell, sp, fit, t_steady, rec, lc, wall_s);
+  if (replayed > 0) {
+    j["replayed_states"] = replayed;
+    if (!std::isfinite(lc.t_handover))
+      j["warnings"].push_back("the lid never stopped descending in these states: the compaction did not end");
+  }
   return j;
 }
 

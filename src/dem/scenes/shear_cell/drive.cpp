@@ -1,6 +1,7 @@
 #include "dem/scenes/shear_cell/drive.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "io/progress.hpp"
@@ -83,7 +84,7 @@ Record drive(Cell& cell, const Spec& sp, const Plan& g, const Schedule& sc, LidC
     for (long k = 0; k < todo; ++k) lid_step(cell, sp, g, lc);
     const bool on_grid = eng.step_count() % sc.sample_steps == 0;
     if (!on_grid && !ctx.checkpoint_to.empty()) regular = rec;
-    sample(cell, sp, g, sc.t_settle, rec);
+    sample(cell, sp, g, eng.time(), sc.t_settle, rec);
     if (on_grid && !ctx.checkpoint_to.empty() && eng.step_count() >= sc.total_steps) regular = rec;
     std::ostringstream det;
     det.precision(3);
@@ -92,6 +93,32 @@ Record drive(Cell& cell, const Spec& sp, const Plan& g, const Schedule& sc, LidC
   }
   bar.finish();
   return regular;
+}
+
+long replay(Cell& cell, const Spec& sp, const Plan& g, const Schedule& sc, LidControl& lc, Record& rec,
+            const SceneContext& ctx) {
+  Engine& eng = *cell.eng;
+  const double vd = lc.descending ? -eng.motion_group(cell.lid_group).velocity.y : 0.0;
+  rec.replayed = true;
+  for (auto& se : rec.S)
+    if (se.name == "inertia_number")
+      se.doc = "I = gamma_dot d sqrt(rho/P_top) (top-wall pressure: replayed states hold no contact history)";
+    else if (se.name == "pressure_core" || se.name == "shear_stress_core" || se.name == "mu_core")
+      se.doc += " (NaN: replayed states hold no contact history)";
+  lc.t_handover = kNaN;
+  long n = 0;
+  double t = 0;
+  while (ctx.replay(eng, t)) {
+    double vy = 0;
+    for (int i : cell.lid) vy += eng.velocities()[i].y;
+    vy /= static_cast<double>(cell.lid.size());
+    // At t = 0 the lid holds its exported velocity; the fixed-speed descent sets it from then on.
+    lc.descending = vd > 0 && (t == 0.0 || std::abs(vy + vd) <= 1e-9 * vd);
+    if (!lc.descending && std::isnan(lc.t_handover)) lc.t_handover = t;
+    sample(cell, sp, g, t, sc.t_settle, rec, sp.cp && !lc.descending ? -sp.P_set * sp.A - lc.lid_c * vy : 0.0);
+    ++n;
+  }
+  return n;
 }
 
 }  // namespace segflow::dem::scenes::shear_cell

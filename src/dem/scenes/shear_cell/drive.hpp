@@ -40,4 +40,11 @@ Schedule schedule(const Case& c, const Spec& sp, double dt);
 Record drive(Cell& cell, const Spec& sp, const Plan& g, const Schedule& sc, LidControl& lc, Record& rec,
              const SceneContext& ctx);
 
+// Replay mode (SceneContext::replay): every state comes from the frame source, none is stepped;
+// returns how many. The compaction ends at the first state whose lid does not descend at exactly
+// the compaction speed; after it (CP) the lid atoms' forces carry the lid's drive, -P A - c v_y
+// (as a LAMMPS dump of the exported deck has them), which is taken off the top-wall load.
+long replay(Cell& cell, const Spec& sp, const Plan& g, const Schedule& sc, LidControl& lc, Record& rec,
+            const SceneContext& ctx);
+
 }  // namespace segflow::dem::scenes::shear_cell

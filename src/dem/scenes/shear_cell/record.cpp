@@ -40,7 +40,8 @@ void accumulate_profiles(const Cell& cell, const Spec& sp, const Plan& g, const 
 
 // One sample of every series: wall stresses, core solid fraction, coordination, velocity profile,
 // shear rate, temperature, core stress (method of planes) and the intruder heights.
-void sample(const Cell& cell, const Spec& sp, const Plan& g, double t_settle, Record& rec) {
+void sample(const Cell& cell, const Spec& sp, const Plan& g, double t, double t_settle, Record& rec,
+            double lid_drive) {
   const Engine& eng = *cell.eng;
   const auto& x = eng.positions();
   const auto& f = eng.forces();
@@ -52,6 +53,7 @@ void sample(const Cell& cell, const Spec& sp, const Plan& g, double t_settle, Re
   Vec3 Ft, Fb;
   for (int i : cell.lid) Ft += f[i];
   for (int i : cell.bottom) Fb += f[i];
+  if (rec.replayed) Ft.y -= lid_drive;
   const double Pt = Ft.y / A, Pb = -Fb.y / A, taut = -Ft.x / A, taub = Fb.x / A;
   double vol = 0;
   for (std::size_t i = 0; i < N; ++i) vol += sphere_slab_volume(x[i].y, eng.radii()[i], a, b);
@@ -75,8 +77,8 @@ void sample(const Cell& cell, const Spec& sp, const Plan& g, double t_settle, Re
     }
   const double gd = fit_line(yc, vx, wc).slope;
   const double T = granular_temperature(eng, core_bulk, pr);
-  const SlabStress ss = slab_stress(eng, gr, cell.is_free, pr, a, b, A);
-  const double Pmid = ss.sigma_yy;
+  const SlabStress ss = rec.replayed ? SlabStress{} : slab_stress(eng, gr, cell.is_free, pr, a, b, A);
+  const double Pmid = ss.sigma_yy, P_I = rec.replayed ? Pt : Pmid;
   double my = 0;
   int nin = 0;
   for (int i : cell.intr_ids) {
@@ -86,14 +88,14 @@ void sample(const Cell& cell, const Spec& sp, const Plan& g, double t_settle, Re
   }
   rec.core_lo.push_back(a);
   rec.core_hi.push_back(b);
-  const double values[] = {eng.time(), eng.time() * sp.gamma_nom, H, Pt, Pb, taut, taub, Pt != 0 ? taut / Pt : kNaN,
+  const double values[] = {t, t * sp.gamma_nom, H, Pt, Pb, taut, taub, Pt != 0 ? taut / Pt : kNaN,
                            phi, zb.z, zb.z_nonrattler, zb.rattler_fraction, zi.count > 0 ? zi.z : kNaN, T, gd, Pmid,
                            ss.tau_xy, ss.tau_xy / ss.sigma_yy,
-                           Pmid > 0 && gd > 0 ? gd * sp.d * std::sqrt(sp.bulk.rho / Pmid) : kNaN,
+                           P_I > 0 && gd > 0 ? gd * sp.d * std::sqrt(sp.bulk.rho / P_I) : kNaN,
                            sp.n_intr > 0 ? my / sp.n_intr : kNaN, static_cast<double>(nin)};
   static_assert(std::size(values) == 21);
   for (std::size_t k = 0; k < rec.S.size(); ++k) rec.S[k].v.push_back(values[k]);
-  if (eng.time() >= t_settle) accumulate_profiles(cell, sp, g, pr, rec);
+  if (t >= t_settle) accumulate_profiles(cell, sp, g, pr, rec);
 }
 
 }  // namespace segflow::dem::scenes::shear_cell

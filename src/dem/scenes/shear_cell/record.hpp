@@ -48,6 +48,10 @@ struct Record {
   int n_bins = 0;
   std::vector<double> acc_count, acc_vx, acc_vol, acc_T, acc_Tn;
   double acc_samples = 0;
+  // States from SceneContext::replay (drive.hpp) rather than stepped: they hold no contact
+  // history, so the core stress (method of planes, needs the tangential springs) is NaN and I
+  // uses the top-wall pressure.
+  bool replayed = false;
 
   Record(const Case& c, const Spec& sp, const Plan& g) {
     bw = c.real("shear.bin_width") * sp.d;
@@ -89,7 +93,10 @@ struct Record {
   }
 };
 
-// Appends one sample of every series to `rec` (and, after t_settle, to the profile sums).
-void sample(const Cell& cell, const Spec& sp, const Plan& g, double t_settle, Record& rec);
+// Appends one sample of every series at time t to `rec` (and, after t_settle, to the profile
+// sums). A replayed state's lid forces include the lid's drive, lid_drive (N along y), which is
+// taken off the top-wall load.
+void sample(const Cell& cell, const Spec& sp, const Plan& g, double t, double t_settle, Record& rec,
+            double lid_drive = 0.0);
 
 }  // namespace segflow::dem::scenes::shear_cell

@@ -163,8 +163,9 @@ void summary_rheology(nlohmann::json& j, Record& rec, const Cell& cell, const Sp
   const SteadyStat Pc = steady_average(t, rec.col("pressure_core"), t_steady, batches);
   const SteadyStat gd = steady_average(t, rec.col("shear_rate"), t_steady, batches);
   const SteadyStat mu_t = steady_average(t, rec.col("shear_stress_top"), t_steady, batches);
-  const double I = gd.mean * sp.d * std::sqrt(sp.bulk.rho / Pc.mean);
-  const double I_se = I * std::hypot(gd.se / gd.mean, 0.5 * Pc.se / Pc.mean);
+  const SteadyStat& P_I = rec.replayed ? Pt : Pc;  // replayed states have no core stress (record.hpp)
+  const double I = gd.mean * sp.d * std::sqrt(sp.bulk.rho / P_I.mean);
+  const double I_se = I * std::hypot(gd.se / gd.mean, 0.5 * P_I.se / P_I.mean);
   const double mu = mu_t.mean / Pt.mean;
   const double mu_se = std::abs(mu) * std::hypot(mu_t.se / mu_t.mean, Pt.se / Pt.mean);
   j["boundary"] = sp.cp ? "pressure" : "volume";
@@ -187,12 +188,10 @@ void summary_rheology(nlohmann::json& j, Record& rec, const Cell& cell, const Sp
   j["gap_se"] = steady["gap"]["se"];
   j["mu_eff"] = mu;
   j["mu_eff_se"] = mu_se;
-  for (const char* k : {"phi", "z", "z_intruder", "temperature"}) {
+  for (const char* k : {"phi", "z", "z_intruder", "z_nonrattler", "rattler_fraction", "temperature"}) {
     j[k] = steady[k]["mean"];
     j[std::string(k) + "_se"] = steady[k]["se"];
   }
-  j["z_nonrattler"] = steady["z_nonrattler"]["mean"];
-  j["rattler_fraction"] = steady["rattler_fraction"]["mean"];
   j["temperature_scaled"] = steady["temperature"]["mean"].get<double>() / std::pow(sp.d * gd.mean, 2);
   j["shear_rate"] = gd.mean;
   j["shear_rate_se"] = gd.se;

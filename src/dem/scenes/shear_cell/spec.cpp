@@ -36,10 +36,10 @@ Spec read_spec(const Case& c) {
   s.d = c.real("particle.d");
   s.p = c.real("shear.polydispersity");
   s.factor = c.real("stiffness.factor");
-  s.bulk = apply_stiffness(material_from(c, "material"), s.factor);
-  s.intr = apply_stiffness(material_like(c, "intruder"), s.factor);
-  s.wall = s.bulk;
-  s.wall.name = "wall";
+  const SceneMaterials m = scene_materials(c, "intruder");
+  s.bulk = m.first;
+  s.intr = m.second;
+  s.wall = m.wall;
   s.cp = c.str("shear.boundary") == "pressure";
   s.modified = c.str("shear.gravity") == "modified";
   s.g = c.real("shear.g");

@@ -66,21 +66,17 @@ std::vector<double> PhaseAverage::phi(int p) const {
   return out;
 }
 
-std::vector<double> PhaseAverage::u(int p) const {
+std::vector<double> PhaseAverage::per_volume(int p, const std::vector<double>& sums) const {
   std::vector<double> out(static_cast<std::size_t>(l_.columns) * l_.rows, kNaN);
   for (int i = 0; i < l_.columns; ++i)
     for (int k = 0; k < l_.rows; ++k)
-      if (vol_[cell(p, i, k)] > 0) out[i * l_.rows + k] = uvol_[cell(p, i, k)] / vol_[cell(p, i, k)];
+      if (vol_[cell(p, i, k)] > 0) out[i * l_.rows + k] = sums[cell(p, i, k)] / vol_[cell(p, i, k)];
   return out;
 }
 
-std::vector<double> PhaseAverage::w(int p) const {
-  std::vector<double> out(static_cast<std::size_t>(l_.columns) * l_.rows, kNaN);
-  for (int i = 0; i < l_.columns; ++i)
-    for (int k = 0; k < l_.rows; ++k)
-      if (vol_[cell(p, i, k)] > 0) out[i * l_.rows + k] = wvol_[cell(p, i, k)] / vol_[cell(p, i, k)];
-  return out;
-}
+std::vector<double> PhaseAverage::u(int p) const { return per_volume(p, uvol_); }
+
+std::vector<double> PhaseAverage::w(int p) const { return per_volume(p, wvol_); }
 
 // Per column, top down: the surface where phi first reaches phi_ref / 2 (linear between cell
 // centres; an empty cell counts as phi = 0), the layer base where the downstream velocity first

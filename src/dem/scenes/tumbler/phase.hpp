@@ -88,6 +88,7 @@ class PhaseAverage {
   void load(const std::vector<double>& v);
 
  private:
+  std::vector<double> per_volume(int p, const std::vector<double>& sums) const;  // sums / vol_, NaN where empty
   std::size_t cell(int p, int i, int k) const { return (static_cast<std::size_t>(p) * l_.columns + i) * l_.rows + k; }
   PhaseLayout l_;
   std::vector<double> vol_, uvol_, wvol_;       // per cell

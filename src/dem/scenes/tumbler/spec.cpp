@@ -12,10 +12,10 @@ Spec read_spec(const Case& c) {
   Spec s;
   s.d = c.real("particle.d");
   s.factor = c.real("stiffness.factor");
-  s.m1 = apply_stiffness(material_from(c, "material"), s.factor);
-  s.m2 = apply_stiffness(material_like(c, "species2"), s.factor);
-  s.mw = s.m1;
-  s.mw.name = "wall";
+  const SceneMaterials m = scene_materials(c, "species2");
+  s.m1 = m.first;
+  s.m2 = m.second;
+  s.mw = m.wall;
   s.d2 = c.real("species2.d_ratio") * s.d;
   s.p = c.real("tumbler.polydispersity");
   s.R = c.real("tumbler.radius") * s.d;
