@@ -64,12 +64,6 @@ if(NOT OpenMP_CXX_FOUND)
   message(FATAL_ERROR "segflow needs OpenMP. Install it with:  apt-get install libomp-dev (or use g++'s libgomp)")
 endif()
 
-if(SEGFLOW_FUZZ)  # a separate clang build tree with only the fuzz targets (.ci/fuzz)
-  find_package(tomlplusplus REQUIRED CONFIG)
-  add_subdirectory(tests/fuzz)
-  return()
-endif()
-
 # Cases are found from the build tree and after install (see src/core/case_paths.cpp).
 set(SEGFLOW_SOURCE_CASES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/cases")
 include(GNUInstallDirs)
@@ -102,11 +96,10 @@ add_custom_target(check_layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_S
 # segflow::NAME is what other targets link: whole-archive for the self-registering layers.
 include(cmake/layers.cmake)
 set(SEGFLOW_LIBRARY_LAYERS "")
-foreach(entry IN LISTS SEGFLOW_LAYERS)
+# segflow_add_layer(ENTRY): the static library segflow_NAME of one row of the table and
+# segflow::NAME, what other targets link; appends NAME to SEGFLOW_LIBRARY_LAYERS.
+function(segflow_add_layer entry)
   segflow_layer_fields("${entry}" name folders deps whole)
-  if(name STREQUAL "cli")  # the executable, src/cli/CMakeLists.txt
-    continue()
-  endif()
   set(sources "")
   foreach(folder IN LISTS folders)
     file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
@@ -126,7 +119,20 @@ foreach(entry IN LISTS SEGFLOW_LAYERS)
     target_link_libraries(segflow_${name}_link INTERFACE segflow_${name})
   endif()
   add_library(segflow::${name} ALIAS segflow_${name}_link)
-  list(APPEND SEGFLOW_LIBRARY_LAYERS ${name})
+  set(SEGFLOW_LIBRARY_LAYERS ${SEGFLOW_LIBRARY_LAYERS} ${name} PARENT_SCOPE)
+endfunction()
+
+if(SEGFLOW_FUZZ)  # a separate clang build tree with only the fuzz targets (.ci/fuzz) and the core layer
+  list(GET SEGFLOW_LAYERS 0 core_row)  # the lowest layer: the case parser and the --set path
+  segflow_add_layer("${core_row}")
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+foreach(entry IN LISTS SEGFLOW_LAYERS)
+  segflow_layer_fields("${entry}" name folders deps whole)
+  if(NOT name STREQUAL "cli")  # the executable, src/cli/CMakeLists.txt
+    segflow_add_layer("${entry}")
+  endif()
 endforeach()
 
 add_subdirectory(models)        # the shipped parameter sets, compiled into segflow_models
