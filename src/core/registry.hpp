@@ -3,13 +3,15 @@
 // a name, a one-line description, its equation and thesis reference, its validity regime and
 // its parameters (units, defaults, ranges). Unknown names are rejected with the valid list.
 #pragma once
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
-#include <vector>
-#include <cstdio>
 #include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/params.hpp"
@@ -28,9 +30,15 @@ class NamedRegistry {
     return r;
   }
 
+  // A name registered twice is a build defect (typically a copied plug-in that kept its
+  // original's name): refused, so that neither entry silently replaces the other.
   void add(Entry e) {
     std::string key = e.name;
-    entries_.insert_or_assign(std::move(key), std::move(e));
+    if (entries_.count(key))
+      throw std::logic_error("registry: the name '" + key +
+                             "' is registered twice (two plug-in files declare it; "
+                             "rename one)");
+    entries_.emplace(std::move(key), std::move(e));
   }
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
   const Entry* find(const std::string& name) const {
@@ -64,8 +72,16 @@ class NamedRegistry {
     return e.factory(full, std::forward<Args>(args)...);
   }
 
+  // Registration runs before main(): a name registered twice ends the program there, naming it.
   struct Registration {
-    explicit Registration(Entry e) { NamedRegistry::instance().add(std::move(e)); }
+    explicit Registration(Entry e) {
+      try {
+        NamedRegistry::instance().add(std::move(e));
+      } catch (const std::logic_error& err) {
+        std::fprintf(stderr, "segflow: internal error: %s\n", err.what());
+        std::exit(70);  // EX_SOFTWARE: a defect of the build, not of the input
+      }
+    }
   };
 
  private:
