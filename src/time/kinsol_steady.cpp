@@ -140,29 +140,14 @@ struct Problem {
   }
 };
 
-}  // namespace
-
-SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights, double mass, std::size_t conserved_row,
-                         double rate, std::vector<double>& c, const SteadyOptions& opt) {
-  const std::size_t n = residual.size();
-  if (c.size() != n || weights.size() != n || conserved_row >= n || !(rate > 0.0))
-    throw std::logic_error("solve_steady: inconsistent sizes, row or rate");
-  Problem p;
-  p.sys = &residual;
-  p.w = &weights;
-  p.mass = mass;
-  p.rate = rate;
-  p.row = conserved_row;
-  for (double x : weights) p.wsum += x;
-  const SparsityPattern base = residual.jacobian_pattern();
-  p.jac = std::make_unique<ColouredJacobian>(base);
-  p.g.resize(n);
-  p.values.resize(base.nnz());
+// `full`: the base pattern with the conservation row present in every column; base_to_full maps
+// each base entry into it (-1 for the base's own conservation-row entries, which the weights replace).
+void augment_pattern(Problem& p, const SparsityPattern& base, std::size_t n) {
   p.full.n = n;
   p.full.col_ptr.assign(n + 1, 0);
   p.base_to_full.resize(base.nnz());
   p.row_entry.resize(n);
-  const long r = static_cast<long>(conserved_row);
+  const long r = static_cast<long>(p.row);
   for (std::size_t j = 0; j < n; ++j) {
     bool placed = false;
     for (long k = base.col_ptr[j]; k < base.col_ptr[j + 1]; ++k) {
@@ -181,44 +166,37 @@ SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights,
     }
     p.full.col_ptr[j + 1] = static_cast<long>(p.full.row_idx.size());
   }
-  // The conservation row's base entries are overwritten by the weights (the row is replaced).
   for (std::size_t k = 0; k < base.nnz(); ++k)
     if (base.row_idx[k] == r) p.base_to_full[k] = -1;
-  SUNContext raw_ctx = nullptr;
-  if (SUNContext_Create(nullptr, &raw_ctx) != 0) throw NumericalError("SUNContext_Create failed");
-  ContextPtr ctx(raw_ctx);
-  const auto nn = static_cast<sunindextype>(n);
-  VectorPtr u(N_VNew_Serial(nn, raw_ctx)), scale(N_VNew_Serial(nn, raw_ctx));
-  std::copy(c.begin(), c.end(), N_VGetArrayPointer(u.get()));
-  N_VConst(1.0, scale.get());
-  MatrixPtr A(SUNSparseMatrix(nn, nn, static_cast<sunindextype>(p.full.nnz()), CSC_MAT, raw_ctx));
-  SolverPtr LS = sundials::klu_solver(u.get(), A.get(), raw_ctx);
-  SolverPtr gmres;
-  KinsolPtr mem(KINCreate(raw_ctx));
-  void* km = mem.get();
+}
+
+// Direct Newton (KLU on the coloured Jacobian) or Newton-Krylov (GMRES preconditioned by a KLU
+// factorisation refreshed at KINSOL's setups), and the tolerances.
+void configure(void* km, Problem& p, const SteadyOptions& opt, N_Vector u, SUNMatrix A, SUNLinearSolver klu,
+               SolverPtr& gmres, SUNContext ctx) {
   check(KINSetErrHandlerFn(km, &Problem::err_cb, &p), "KINSetErrHandlerFn");
-  check(KINInit(km, &Problem::func_cb, u.get()), "KINInit");
+  check(KINInit(km, &Problem::func_cb, u), "KINInit");
   check(KINSetUserData(km, &p), "KINSetUserData");
   if (opt.krylov) {
-    gmres.reset(SUNLinSol_SPGMR(u.get(), SUN_PREC_RIGHT, opt.krylov_dim, raw_ctx));
+    gmres.reset(SUNLinSol_SPGMR(u, SUN_PREC_RIGHT, opt.krylov_dim, ctx));
     if (!gmres) throw NumericalError("cannot create the GMRES solver");
-    p.pmat = A.get();
-    p.pklu = LS.get();
+    p.pmat = A;
+    p.pklu = klu;
     check(KINSetLinearSolver(km, gmres.get(), nullptr), "KINSetLinearSolver");
     check(KINSetPreconditioner(km, &Problem::psetup_cb, &Problem::psolve_cb), "KINSetPreconditioner");
   } else {
-    check(KINSetLinearSolver(km, LS.get(), A.get()), "KINSetLinearSolver");
+    check(KINSetLinearSolver(km, klu, A), "KINSetLinearSolver");
     check(KINSetJacFn(km, &Problem::jac_cb), "KINSetJacFn");
   }
   check(KINSetFuncNormTol(km, opt.ftol), "KINSetFuncNormTol");
   check(KINSetScaledStepTol(km, opt.step_tol), "KINSetScaledStepTol");
   check(KINSetNumMaxIters(km, opt.max_iters), "KINSetNumMaxIters");
   check(KINSetMaxSetupCalls(km, opt.setup_every), "KINSetMaxSetupCalls");
+}
 
+SteadyStats statistics(void* km, const Problem& p, const SteadyOptions& opt, int flag) {
   SteadyStats s;
   s.attempted = true;
-  const int flag = KINSol(km, u.get(), KIN_LINESEARCH, scale.get(), scale.get());
-  if (p.saved) std::rethrow_exception(p.saved);
   KINGetNumNonlinSolvIters(km, &s.iters);
   KINGetNumFuncEvals(km, &s.residual_evals);
   if (opt.krylov) {
@@ -233,6 +211,45 @@ SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights,
   s.converged = flag == KIN_SUCCESS || flag == KIN_INITIAL_GUESS_OK;
   s.message = sundials::flag_name(KINGetReturnFlagName(flag));
   if (!s.converged && !p.last_message.empty()) s.message += ": " + p.last_message;
+  return s;
+}
+
+}  // namespace
+
+SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights, double mass, std::size_t conserved_row,
+                         double rate, std::vector<double>& c, const SteadyOptions& opt) {
+  const std::size_t n = residual.size();
+  if (c.size() != n || weights.size() != n || conserved_row >= n || !(rate > 0.0))
+    throw std::logic_error("solve_steady: inconsistent sizes, row or rate");
+  Problem p;
+  p.sys = &residual;
+  p.w = &weights;
+  p.mass = mass;
+  p.rate = rate;
+  p.row = conserved_row;
+  for (double x : weights) p.wsum += x;
+  const SparsityPattern base = residual.jacobian_pattern();
+  p.jac = std::make_unique<ColouredJacobian>(base);
+  p.g.resize(n);
+  p.values.resize(base.nnz());
+  augment_pattern(p, base, n);
+  SUNContext raw_ctx = nullptr;
+  if (SUNContext_Create(nullptr, &raw_ctx) != 0) throw NumericalError("SUNContext_Create failed");
+  ContextPtr ctx(raw_ctx);
+  const auto nn = static_cast<sunindextype>(n);
+  VectorPtr u(N_VNew_Serial(nn, raw_ctx)), scale(N_VNew_Serial(nn, raw_ctx));
+  std::copy(c.begin(), c.end(), N_VGetArrayPointer(u.get()));
+  N_VConst(1.0, scale.get());
+  MatrixPtr A(SUNSparseMatrix(nn, nn, static_cast<sunindextype>(p.full.nnz()), CSC_MAT, raw_ctx));
+  SolverPtr LS = sundials::klu_solver(u.get(), A.get(), raw_ctx);
+  SolverPtr gmres;
+  KinsolPtr mem(KINCreate(raw_ctx));
+  void* km = mem.get();
+  configure(km, p, opt, u.get(), A.get(), LS.get(), gmres, raw_ctx);
+
+  const int flag = KINSol(km, u.get(), KIN_LINESEARCH, scale.get(), scale.get());
+  if (p.saved) std::rethrow_exception(p.saved);
+  SteadyStats s = statistics(km, p, opt, flag);
   if (s.converged) {
     // Verify in the max norm ourselves: KIN_STEP_LT_STPTOL is not success, but be explicit anyway.
     std::vector<double> g(n);

@@ -18,7 +18,7 @@
 #include "continuum/sweep.hpp"
 #include "parallel/mpi_sweep.hpp"
 #include "time/cvode_integrator.hpp"
-#include "../reliability/cli_run.hpp"
+#include "../cli_run.hpp"
 
 using namespace segflow;
 namespace fs = std::filesystem;
