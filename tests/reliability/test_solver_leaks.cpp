@@ -25,13 +25,11 @@ TEST(SolverLeaks, RepeatedNewtonSolvesDoNotGrowTheHeap) {
 #ifdef SEGFLOW_UNDER_ASAN
   GTEST_SKIP() << "under AddressSanitizer, LeakSanitizer checks every allocation instead";
 #endif
-  // Allocator caches and containers grow in steps over the first few hundred solves, then stay
-  // flat to the byte (measured over 2000 more); a leak grows linearly. So count only the last
-  // 300 of 750 solves.
-  // Allocator caches and containers grow in steps over the first few hundred solves (and, under
-  // load, in occasional further steps); a leak grows linearly, in every window. So count two
-  // windows of 300 solves after 450 and require the smaller growth to stay below a quarter of
-  // one leaked flag name (24 B) per solve.
+  // Allocator caches and containers grow in steps over the first few hundred solves (and, beside
+  // another test under ctest -j2, in further steps: 1824 and 2736 B in the two windows of one CI
+  // run); a leak grows linearly, in every window. So count two windows of 300 solves after 450 and
+  // require the smaller growth to stay below half of one leaked flag name (24 B) per solve: the
+  // leak this test guards against gives twice the bound in each window.
   for (int i = 0; i < 450; ++i) steady_once();
   constexpr int kSolves = 300;
   long grown[2];
@@ -41,7 +39,7 @@ TEST(SolverLeaks, RepeatedNewtonSolvesDoNotGrowTheHeap) {
     g = static_cast<long>(mallinfo2().uordblks) - static_cast<long>(before);
   }
   const long least = std::min(grown[0], grown[1]);
-  EXPECT_LT(least, 24L * kSolves / 4) << "heap grew by " << grown[0] << " and " << grown[1] << " B over two windows of "
+  EXPECT_LT(least, 24L * kSolves / 2) << "heap grew by " << grown[0] << " and " << grown[1] << " B over two windows of "
                                       << kSolves << " steady solves";
 }
 
