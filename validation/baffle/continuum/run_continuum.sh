@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The continuum baffled drum at every DEM point of validation/baffle (issue 13 §2): cases/tumbler_baffle.toml
 # with each DEM run's RPM, fill, dynamic angle and measured layer shear rate (the layer's kinematic
-# inputs; the baffle's effect is the model's), the density pair (3 mm glass / steel) and the size
-# pair (3 mm / 2.25 mm glass). Writes validation/baffle/continuum/<run>.json (the run's JSON
+# inputs; the baffle's effect is the model's) and materials (densities and diameters of the DEM's
+# two species). RUNS="dens080_rpm32 ..." runs a subset. Writes validation/baffle/continuum/<run>.json (the run's JSON
 # summary) and then compare.md / compare.csv (compare.py) against the DEM's period-mean IS.
 # With BAFFLE=0 the same drum without its baffle (geometry tumbler, steady state by Newton) is run
 # instead, into <run>_nobaffle.json: what the baffle itself changes.
@@ -25,17 +25,21 @@ if [ "${BAFFLE:-1}" = 0 ]; then  # the unbaffled tumbler: the same case less its
   suffix=_nobaffle
 fi
 echo "uptime: $(uptime)"
-for f in "$dem"/density_rpm*.json "$dem"/size_rpm*.json; do
+runs=("$dem"/*_rpm[0-9]*.json)
+if [ -n "${RUNS:-}" ]; then read -r -a names <<< "$RUNS"; runs=(); for r in "${names[@]}"; do runs+=("$dem/$r.json"); done; fi
+for f in "${runs[@]}"; do
   run=$(basename "$f" .json)
-  read -r rpm fill theta gdot < <(python3 - "$f" <<'PY'
-import json, re, sys
+  # The DEM run's conditions and materials (species 1 = [material]/[particle], species 2 = [species2]).
+  read -r rpm fill theta gdot rho1 rho2 d1 d2 < <(python3 - "$f" <<'PY'
+import json, sys, tomllib
 j = json.load(open(sys.argv[1]))
-rpm = re.search(r"\nrpm = ([-0-9.eE+]+)", j["case_resolved_toml"]).group(1)
-print(rpm, j["fill"], j["dynamic_angle"], j["layer_shear_rate"])
+t = tomllib.loads(j["case_resolved_toml"])
+d1 = t["particle"]["d"]
+print(t["tumbler"]["rpm"], j["fill"], j["dynamic_angle"], j["layer_shear_rate"], t["material"]["rho"],
+      t["species2"]["rho"], d1, d1 * t["species2"]["d_ratio"])
 PY
 )
-  mix=()
-  case $run in size_*) mix=(--set species2.d=0.00225 --set species2.rho=2500.0) ;; esac
+  mix=(--set species1.rho="$rho1" --set species2.rho="$rho2" --set species1.d="$d1" --set species2.d="$d2")
   /usr/bin/time -f "$run$suffix: wall %e s, cpu %U s" nice -n 10 "$seg" --case "$case_arg" --quiet --json --no-plots \
     --set flow.rpm="$rpm" --set geometry.fill="$fill" --set flow.dynamic_angle="$theta" --set flow.shear_rate="$gdot" \
     "${mix[@]}" "${extra[@]}" --out "$tmp/$run.h5" > "$here/$run$suffix.json.part"
