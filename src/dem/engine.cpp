@@ -180,6 +180,7 @@ std::vector<std::string> Engine::initialize() {
   }
   set_skin_range(r_min, r_max);
   for (std::size_t i = 0; i < n; ++i) wrap(x_[i]);
+  has_frozen_ = std::find(motion_.begin(), motion_.end(), static_cast<std::uint8_t>(Motion::Frozen)) != motion_.end();
   inv_mc_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     inv_mc_[i] = motion_[i] == static_cast<std::uint8_t>(Motion::Free) ? inv_m_[i] : 0.0;
@@ -261,9 +262,8 @@ void Engine::rebuild_neighbours() {
   timers_.neighbour += seconds_since(t0);
 }
 
-bool Engine::moved_beyond_skin(std::size_t i, double lim2) const {
-  const Vec3 d = min_image(domain_, x_[i] - x_build_[i]);
-  return dot(d, d) > lim2;
+Vec3 Engine::displacement_since_build(std::size_t i) const {
+  return min_image(domain_, x_[i] - x_build_[i]);
 }
 
 void Engine::compute_forces(double hist_dt, double kick_h) { kernel_->compute(*this, hist_dt, kick_h); }
@@ -299,31 +299,34 @@ void Engine::update_prescribed() {
   }
 }
 
-// Kick and drift; the displacement test of the Verlet skin is done in the same pass over the
-// particles (frozen ones never move; prescribed ones are tested after they are moved).
+#pragma omp declare reduction(merge_bound : DisplacementBound : omp_out.merge(omp_in)) \
+    initializer(omp_priv = DisplacementBound{})
+
+// Kick and drift; the displacements for the Verlet-list test are gathered in the same pass over
+// the particles (frozen ones never move; prescribed ones are added after they are moved).
 bool Engine::integrate_first_half() {
   const std::size_t n = x_.size();
   const double h = 0.5 * dt_;
-  const double lim2 = 0.25 * skin_ * skin_;
-  auto drift = [&](std::size_t i) {
-    if (motion_[i] != static_cast<std::uint8_t>(Motion::Free)) return false;
+  auto drift = [&](std::size_t i, DisplacementBound& b) {
+    if (motion_[i] != static_cast<std::uint8_t>(Motion::Free)) return;
     v_[i] += (h * inv_m_[i]) * f_[i];
     w_[i] += (h * inv_I_[i]) * t_[i];
     x_[i] += dt_ * v_[i];
     wrap(x_[i]);
-    return moved_beyond_skin(i, lim2);
+    b.add(displacement_since_build(i));
   };
-  int moved = 0;
+  DisplacementBound moved;
   if (n >= kParallelMin && threads_ > 1) {
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(| : moved)
-    for (std::size_t i = 0; i < n; ++i) moved |= drift(i) ? 1 : 0;
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(merge_bound : moved)
+    for (std::size_t i = 0; i < n; ++i) drift(i, moved);
   } else {
-    for (std::size_t i = 0; i < n; ++i) moved |= drift(i) ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i) drift(i, moved);
   }
   update_prescribed();
   for (const auto& members : group_members_)
-    for (int p : members) moved |= moved_beyond_skin(static_cast<std::size_t>(p), lim2) ? 1 : 0;
-  return moved != 0;
+    for (int p : members) moved.add(displacement_since_build(static_cast<std::size_t>(p)));
+  if (has_frozen_) moved.add(Vec3{});
+  return !moved.within(skin_);
 }
 
 // The closing half kick of free particles is done by the force pass (compute_forces); the

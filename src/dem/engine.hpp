@@ -15,6 +15,7 @@
 
 #include "core/params.hpp"
 #include "dem/contact_law.hpp"
+#include "dem/displacement_bound.hpp"
 #include "dem/neighbour.hpp"
 #include "dem/thread_budget.hpp"
 #include "dem/vec3.hpp"
@@ -208,7 +209,7 @@ class Engine {
 
  private:
   void rebuild_neighbours();
-  bool moved_beyond_skin(std::size_t i, double lim2) const;  // more than skin/2 since the build
+  Vec3 displacement_since_build(std::size_t i) const;
   void compute_forces(double hist_dt, double kick_h);
   template <class NL, class TL>
   friend class PairKernel;  // the force pass, compiled per law (dem/pair_kernel.hpp)
@@ -220,7 +221,7 @@ class Engine {
   double wall_mass(std::size_t i) const { return m_[i]; }
   void set_skin_range(double r_min, double r_max);
   void adapt_skin();
-  bool integrate_first_half();  // true when a particle moved more than skin/2 since the build
+  bool integrate_first_half();  // true when the list must be rebuilt (dem/displacement_bound.hpp)
   void integrate_driven_bodies();
   void update_prescribed();
   void wrap(Vec3& x) const {
@@ -276,6 +277,7 @@ class Engine {
   double dt_ = 0.0, time_ = 0.0, skin_ = 0.0;
   double skin_min_ = 0.0, skin_max_ = 0.0;  // range of the skin (equal when dem.skin is set)
   bool adapt_skin_ = false;
+  bool has_frozen_ = false;  // frozen particles bound the displacement box at 0
   long built_at_step_ = 0;  // step of the last neighbour build
   long step_ = 0, rebuilds_ = 0;
   bool initialized_ = false;

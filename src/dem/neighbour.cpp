@@ -121,56 +121,78 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
   if (static_cast<int>(tpi_.size()) < nthreads) {
     tpi_.resize(nthreads);
     tpj_.resize(nthreads);
-    local_.resize(nthreads);
   }
-  auto& tpi = tpi_;
-  auto& tpj = tpj_;
+  // Half stencil: every unordered pair of neighbouring cells {c, cc} is scanned once, from the
+  // lower cell (cc > c), and a cell with itself once (t > s); a candidate pair costs one distance
+  // test and no index comparison. The pairs come out in cell order and are sorted by (i, j) below.
 #pragma omp parallel num_threads(nthreads)
   {
     int tid = 0;
 #ifdef _OPENMP
     tid = omp_get_thread_num();
 #endif
-    auto& my_i = tpi[tid];
-    auto& my_j = tpj[tid];
-    my_i.clear();
-    my_j.clear();
-    auto& local = local_[tid];
-    // schedule(static): thread t gets the t-th contiguous block of i, so concatenating the
-    // per-thread lists in thread order gives the serial (sorted) order for any thread count.
+    auto& lo = tpi_[tid];
+    auto& hi = tpj_[tid];
+    lo.clear();
+    hi.clear();
+    auto test = [&](std::uint32_t s, std::uint32_t t) {
+      const Packed& a = packed[s];
+      const Packed& b = packed[t];
+      if (packed_body[s] != -1 && packed_body[s] == packed_body[t]) return;
+      const Vec3 d = min_image(dom, Vec3{b.x - a.x, b.y - a.y, b.z - a.z});
+      const double rc = a.r + b.r + reach;
+      if (dot(d, d) >= rc * rc) return;
+      const std::uint32_t i = cell_list[s], j = cell_list[t];
+      lo.push_back(std::min(i, j));
+      hi.push_back(std::max(i, j));
+    };
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      local.clear();
-      const std::uint32_t c = cell_of[i];
-      const Vec3 xi = x[i];
-      const double ri = r[i];
-      const std::int32_t body_i = body[i];
+    for (std::size_t c = 0; c < ncell; ++c) {
+      const std::uint32_t s0 = cell_start[c], s1 = cell_start[c + 1];
+      if (s0 == s1) continue;
+      for (std::uint32_t s = s0; s < s1; ++s)
+        for (std::uint32_t t = s + 1; t < s1; ++t) test(s, t);
       for (std::uint32_t q = nb_start[c]; q < nb_start[c + 1]; ++q) {
         const std::uint32_t cc = nb_cells[q];
-        for (std::uint32_t s = cell_start[cc]; s < cell_start[cc + 1]; ++s) {
-          const std::uint32_t j = cell_list[s];
-          if (j <= i || (body_i != -1 && body_i == packed_body[s]))
-            continue;
-          const Packed& q = packed[s];
-          const Vec3 d = min_image(dom, Vec3{q.x - xi.x, q.y - xi.y, q.z - xi.z});
-          const double rc = ri + q.r + reach;
-          if (dot(d, d) < rc * rc) local.push_back(j);
-        }
-      }
-      std::sort(local.begin(), local.end());
-      for (auto j : local) {
-        my_i.push_back(static_cast<std::uint32_t>(i));
-        my_j.push_back(j);
+        if (cc <= c) continue;
+        const std::uint32_t t0 = cell_start[cc], t1 = cell_start[cc + 1];
+        for (std::uint32_t s = s0; s < s1; ++s)
+          for (std::uint32_t t = t0; t < t1; ++t) test(s, t);
       }
     }
   }
-  pi.clear();
-  pj.clear();
+  sort_pairs(n, nthreads);
+}
+
+// Counting sort of the scanned pairs by first particle, then each row by second particle: the
+// list order (i, j) is then the same for any thread count and any scan order.
+void NeighbourList::sort_pairs(std::size_t n, int nthreads) {
+  start.assign(n + 1, 0);
+  std::size_t total = 0;
   for (int t = 0; t < nthreads; ++t) {
-    pi.insert(pi.end(), tpi[t].begin(), tpi[t].end());
-    pj.insert(pj.end(), tpj[t].begin(), tpj[t].end());
+    for (auto i : tpi_[t]) ++start[i + 1];
+    total += tpi_[t].size();
   }
-  index_by_first(n);
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  pi.resize(total);
+  pj.resize(total);
+  fill_.assign(start.begin(), start.end() - 1);
+  for (int t = 0; t < nthreads; ++t) {
+    const auto& lo = tpi_[t];
+    const auto& hi = tpj_[t];
+    for (std::size_t k = 0; k < lo.size(); ++k) pj[fill_[lo[k]]++] = hi[k];
+  }
+#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1)
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto b = pj.begin() + start[i], e = pj.begin() + start[i + 1];
+    for (auto k = b; k != e; ++k) {  // insertion sort: rows hold a few to a few tens of pairs
+      const std::uint32_t v = *k;
+      auto m = k;
+      for (; m != b && *(m - 1) > v; --m) *m = *(m - 1);
+      *m = v;
+    }
+    std::fill(pi.begin() + start[i], pi.begin() + start[i + 1], static_cast<std::uint32_t>(i));
+  }
   index_by_second(n);
 }
 

@@ -61,7 +61,8 @@ struct NeighbourList {
   };
   std::vector<Packed> packed_;
   std::vector<std::int32_t> packed_body_;
-  std::vector<std::vector<std::uint32_t>> tpi_, tpj_, local_;  // per thread
+  std::vector<std::vector<std::uint32_t>> tpi_, tpj_;  // scanned pairs (lower, higher index) per thread
+  void sort_pairs(std::size_t n, int nthreads);  // fills pi, pj, start from tpi_/tpj_
 };
 
 }  // namespace segflow::dem
