@@ -47,6 +47,9 @@ Schema continuum_schema(const std::string& geometry, const std::string& closure,
                    "Newton path: integrate (the time integration from the initial state, on the companion grid with grid "
                    "sequencing, gives t_steady, the time after which IS stays within 1 % of its steady value) or none (no "
                    "time integration: Newton from the initial state; t_steady is not reported; the default of a sweep)"));
+  s.add(int_key("numerics.t_steady_grid", 0, 0, 100000,
+                "grid sequencing with t_steady: cells across the grid whose time integration gives t_steady and IS(t), "
+                "when coarser than the companion (0: the geometry's choice, tumbler 10 streamtubes, shear cell the companion)"));
   s.add(bool_key("numerics.newton_krylov", true,
                  "Newton from a guess (the finer grids, a sweep's neighbour, numerics.t_steady = none) first tries "
                  "Newton-Krylov: GMRES preconditioned by a KLU factorisation refreshed every 10 iterations (false: "
@@ -100,6 +103,7 @@ std::unique_ptr<LoadedCase> load_continuum_case(RawCase raw, const std::vector<O
   L.numerics.accuracy = c.real("numerics.accuracy");
   L.numerics.t_steady = c.str("numerics.t_steady") == "integrate";
   L.numerics.newton_krylov = c.boolean("numerics.newton_krylov");
+  L.numerics.t_steady_grid = c.integer("numerics.t_steady_grid");
   ProblemInputs in;
   in.c = &L.resolved;
   in.mixture = &L.mixture;

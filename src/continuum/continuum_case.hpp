@@ -27,6 +27,7 @@ struct NumericsOptions {
   bool grid_sequencing = true;           // Newton path: solve a half-resolution companion first
   double accuracy = 0.0;                 // relative IS tolerance that picks the grid (0: the case's grid)
   bool t_steady = true;                  // Newton path: time-integrate for t_steady (false: Newton from the initial state, no time)
+  long t_steady_grid = 0;                // grid of the t_steady integration (0: the problem's choice; see problem.hpp)
   bool newton_krylov = true;             // Newton from a guess: Newton-Krylov with a stale-LU preconditioner first
 };
 

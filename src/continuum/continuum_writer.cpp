@@ -194,7 +194,7 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
     if (std::isnan(r.t_steady))
       os << "  IS within 1 %        not computed (numerics.t_steady = none: no time integration)\n";
     else if (r.t_steady >= 0.0 && r.t_steady_resolution > 0)
-      os << "  IS within 1 %        from t = " << r.t_steady << " s on (time integration of the companion grid "
+      os << "  IS within 1 %        from t = " << r.t_steady << " s on (time integration on grid "
          << r.t_steady_resolution << ", checked to t = " << r.t_final << " s)\n";
     else if (r.t_steady >= 0.0)
       os << "  IS within 1 %        from t = " << r.t_steady << " s on (time integration checked to t = " << r.t_final << " s)\n";

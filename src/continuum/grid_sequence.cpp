@@ -2,6 +2,7 @@
 // runs the ladder (its time integration gives t_steady), each finer grid starts Newton from the
 // coarser root, and two grids give a Richardson estimate of the discretisation error.
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <algorithm>
 #include <sstream>
@@ -74,10 +75,13 @@ void adopt_root(ContinuumResult& r, ContinuumProblem& target, const std::vector<
   target.adopt_steady_state(r.t_final, c.data());
 }
 
-std::string sequence_path(const ContinuumResult& r, const std::string& companion_path) {
+std::string sequence_path(const ContinuumResult& r, const std::string& companion_path, const std::string& clock_path) {
   std::ostringstream os;
-  os << "grid sequencing: companion grid " << r.grids.front().resolution << " (" << companion_path
-     << (r.t_steady_resolution > 0 ? "; gives t_steady and IS(t))" : ")");
+  os << "grid sequencing: companion grid " << r.grids.front().resolution << " (" << companion_path;
+  if (!clock_path.empty())
+    os << "; t_steady and IS(t) from grid " << r.t_steady_resolution << ": " << clock_path << ")";
+  else
+    os << (r.t_steady_resolution > 0 ? "; gives t_steady and IS(t))" : ")");
   for (std::size_t k = 1; k < r.grids.size(); ++k)
     os << " -> grid " << r.grids[k].resolution << ": " << r.grids[k].how << " (" << r.grids[k].newton_iters << " iterations)";
   return os.str();
@@ -87,16 +91,55 @@ ContinuumResult::Grid grid_of(ContinuumProblem& p, double IS, long iters, const 
   return {p.resolution(), p.system().size(), IS, iters, how};
 }
 
+// The grid that gives t_steady when it is coarser than the companion (nullptr: the companion does).
+std::unique_ptr<ContinuumProblem> t_steady_problem(const ContinuumProblem& companion, const NumericsOptions& opt) {
+  if (!opt.t_steady) return nullptr;
+  const std::size_t n = opt.t_steady_grid > 0 ? static_cast<std::size_t>(opt.t_steady_grid) : companion.t_steady_resolution();
+  if (n == 0 || n >= companion.resolution()) return nullptr;
+  return companion.at_resolution(n);
+}
+
+// t_steady and the IS(t) series from the whole ladder (warm-up, Newton, settling) on `clock`;
+// false when its Newton did not converge (the companion then integrates instead).
+bool t_steady_from(ContinuumProblem& clock, const NumericsOptions& copt, bool progress_bar, ContinuumResult& r,
+                   std::string& how) {
+  ContinuumResult c = run_ladder(clock, copt, progress_bar);
+  if (!c.newton.converged) return false;
+  r.t = std::move(c.t), r.IS = std::move(c.IS), r.IS_normalized = std::move(c.IS_normalized);
+  r.residual = std::move(c.residual);
+  r.t_steady = c.t_steady, r.t_final = c.t_final, r.stats = c.stats;
+  r.t_steady_resolution = clock.resolution();
+  for (const auto& w : c.warnings) r.warnings.push_back("grid " + std::to_string(clock.resolution()) + " (t_steady): " + w);
+  how = c.path;
+  return true;
+}
+
 // Companion on `companion`, then Newton on each problem of `finer` in turn (coarse to fine).
 // Returns false (r untouched beyond the companion) when Newton fails on a finer grid.
 bool run_sequence(ContinuumProblem& companion, const std::vector<ContinuumProblem*>& finer, const NumericsOptions& opt,
                   bool progress_bar, ContinuumResult& r, const std::vector<double>& start = {}) {
   NumericsOptions copt = opt;
   copt.grid_sequencing = false;
-  r = run_ladder(companion, copt, progress_bar);
+  std::unique_ptr<ContinuumProblem> clock = t_steady_problem(companion, opt);
+  std::string clock_path;
+  if (clock) {  // the companion by Newton alone; a coarser grid integrates for t_steady
+    NumericsOptions nopt = copt;
+    nopt.t_steady = false;
+    r = run_ladder(companion, nopt, progress_bar);
+    if (!r.newton.converged) return false;
+    if (!t_steady_from(*clock, copt, progress_bar, r, clock_path)) {
+      const std::string w = "grid " + std::to_string(clock->resolution()) +
+                            " (t_steady) did not reach a steady state by Newton; the companion integrated instead";
+      clock.reset();
+      r = run_ladder(companion, copt, progress_bar);
+      r.warnings.insert(r.warnings.begin(), w);
+    }
+  } else {
+    r = run_ladder(companion, copt, progress_bar);
+  }
   if (!r.newton.converged) return false;
   const std::string companion_path = r.path;
-  r.t_steady_resolution = opt.t_steady ? companion.resolution() : 0;
+  if (!clock) r.t_steady_resolution = opt.t_steady ? companion.resolution() : 0;
   r.grids = {grid_of(companion, r.IS_steady, r.newton.iters)};
   const ContinuumProblem* coarse = &companion;
   std::vector<double> c_coarse = r.c_final, c;
@@ -114,7 +157,7 @@ bool run_sequence(ContinuumProblem& companion, const std::vector<ContinuumProble
     c_coarse = c;
   }
   estimate_error(r);
-  r.path = sequence_path(r, companion_path);
+  r.path = sequence_path(r, companion_path, clock_path);
   return true;
 }
 

@@ -64,6 +64,10 @@ class ContinuumProblem {
   // not fit the grid's constraints; valid while the case this problem was loaded from lives), and
   // a state of this problem sampled from a steady state c of the same problem on another grid.
   virtual std::size_t resolution() const { return 0; }
+  // With grid sequencing and t_steady: the grid whose time integration gives t_steady and IS(t)
+  // when coarser than the companion (0: the companion's). t_steady is a time scale wanted to a
+  // few per cent; the steady IS still comes from Newton on the finer grids.
+  virtual std::size_t t_steady_resolution() const { return 0; }
   virtual std::unique_ptr<ContinuumProblem> at_resolution(std::size_t /*n*/) const { return nullptr; }
   virtual std::vector<double> prolong(const ContinuumProblem& /*other*/, const double* /*c*/) const { return {}; }
   virtual nlohmann::json regime() const = 0;  // I range, Pe, Fr, ... with units in the names

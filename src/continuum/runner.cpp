@@ -43,6 +43,11 @@ constexpr long kGuessIters = 40;
 // kinks) the direct rungs follow unchanged.
 constexpr long kKrylovSetupEvery = 10;
 
+// On the Newton path (no steady test), IS(t) is sampled at most this many times per warm-up length (the
+// tumbler: per revolution) instead of after every step: the box sampler is ~17 % of the
+// companion's integration, and t_steady needs a resolution of ~1 %, not every step.
+constexpr double kSamplesPerWarmup = 100.0;
+
 // First time after which IS(t) stays within kSettleFraction of IS_steady (over the recorded series);
 // negative if the last sample is still outside.
 double settling_time(const std::vector<double>& t, const std::vector<double>& IS, double IS_steady) {
@@ -122,6 +127,7 @@ class ContinuumRun {
   const double lambda_, t_max_, horizon_;
   ProgressBar bar_;
   double first_residual_ = -1.0, progress_ = 0.0;
+  bool thin_series_ = false;  // the Newton path's integrations: IS(t) every sample_dt, not every step
 };
 
 // Bound projection inside CVODE (run_record.hpp).
@@ -134,7 +140,8 @@ void ContinuumRun::observe(double t, const double* c, double residual) { record_
 
 // Steps CVODE to stop_at; with `steady_test`, stops early at twice the time the steady test first held.
 void ContinuumRun::integrate(double stop_at, bool steady_test, double progress_lo, double progress_hi) {
-  const double t_min_steady = p_.newton_warmup();
+  const double t_min_steady = p_.newton_warmup(), sample_dt = t_min_steady / kSamplesPerWarmup;
+  thin_series_ = thin_series_ && !steady_test;
   while (cv_.time() < stop_at) {
     // One-step mode: CVODE's own max-steps limit counts per call, so the budget is enforced here.
     if (static_cast<long>(r_.t.size()) > opt_.max_steps) {
@@ -144,6 +151,13 @@ void ContinuumRun::integrate(double stop_at, bool steady_test, double progress_l
       throw NumericalError(os.str());
     }
     const double t = cv_.step(stop_at);
+    if (thin_series_ && t < r_.t.back() + sample_dt && t < stop_at) {  // between samples: bounds and mass only
+      const auto [lo, hi] = p_.bounds(cv_.state());
+      r_.c_min = std::min(r_.c_min, lo);
+      r_.c_max = std::max(r_.c_max, hi);
+      r_.mass_error = std::max(r_.mass_error, p_.mass_error(cv_.state()));
+      continue;
+    }
     const auto dcdt = cv_.derivative();
     double res = 0.0;
     for (double d : dcdt) res = std::max(res, std::abs(d));
@@ -343,12 +357,13 @@ bool ContinuumRun::steady_by_newton() {
     SteadyStats st;
     if (newton_from_guess(p_, opt_, c, st, how)) {
       r_.newton = st;
-      accept_steady(c, 0.0, how + " from the initial state (numerics.t_steady = none: no time integration)");
+      accept_steady(c, 0.0, how + " from the initial state (no time integration on this grid)");
       return true;
     }
     r_.warnings.push_back("Newton from the initial state did not converge (" + st.message + "); warmed up by CVODE");
   }
   const double t_warm = std::min(horizon_, opt_.warmup > 0.0 ? opt_.warmup : p_.newton_warmup());
+  thin_series_ = true;
   integrate(t_warm, false, 0.0, 0.9);  // warm-up
   c = warm_state();
   if (newton_ladder(*steady, c, t_warm, how)) {

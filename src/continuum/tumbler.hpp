@@ -85,6 +85,9 @@ class TumblerProblem : public ContinuumProblem, public FvSystem {
   std::vector<std::string> closure_terms() const override { return closure_->terms(); }
   std::string name() const override { return "tumbler"; }
   std::size_t resolution() const override { return grid_.cells_across(); }
+  // 10 streamtubes: t_steady within 1.5 % of the 28-tube time integration's on five cases, at
+  // 0.4x the 14-tube companion's cost (validation/tumbler/NOTES.md, session 7).
+  std::size_t t_steady_resolution() const override { return 10; }
   std::unique_ptr<ContinuumProblem> at_resolution(std::size_t n) const override;
   std::vector<double> prolong(const ContinuumProblem& other, const double* c) const override;
 

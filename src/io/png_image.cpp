@@ -81,6 +81,14 @@ void Canvas::text(double x, double y, const std::string& s, double size, Rgb c) 
   cairo_show_text(cr, s.c_str());
 }
 
+double Canvas::text_width(const std::string& s, double size) const {
+  cairo_t* cr = impl_->cr;
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e{};
+  cairo_text_extents(cr, s.c_str(), &e);
+  return e.x_advance;
+}
+
 void Canvas::colour_bar(double x, double y, double w, double h, const std::string& low, const std::string& high) {
   const int steps = 64;
   for (int i = 0; i < steps; ++i) {
@@ -107,11 +115,40 @@ std::string tick_label(double v) {
   else std::snprintf(buf, sizeof buf, "%.3g", v);
   return buf;
 }
+
+// The legend, sized to its longest label, on a white box in the corner of the plot area
+// [x0, x1] x [y0, y1] that covers fewest data points: never clipped by the canvas edge.
+void draw_legend(Canvas& cv, const std::vector<PlotSeries>& series,
+                 const std::vector<std::vector<std::pair<double, double>>>& pts, double x0, double y0, double x1, double y1) {
+  double lw = 0.0;
+  int rows = 0;
+  for (const auto& s : series)
+    if (!s.label.empty()) lw = std::max(lw, cv.text_width(s.label, 11)), ++rows;
+  if (rows == 0) return;
+  const double bw = std::min(lw + 36.0, x1 - x0), bh = 16.0 * rows + 8.0;
+  double bx = x1 - bw, by = y0;
+  for (int best = -1, k = 0; k < 4; ++k) {
+    const double cx = k % 2 ? x0 : x1 - bw, cy = k < 2 ? y0 : y1 - bh;
+    int inside = 0;
+    for (const auto& ps : pts)
+      for (const auto& [x, y] : ps) inside += x > cx - 4 && x < cx + bw + 4 && y > cy - 4 && y < cy + bh + 4;
+    if (best < 0 || inside < best) best = inside, bx = cx, by = cy;
+  }
+  cv.fill_polygon({{bx, by}, {bx + bw, by}, {bx + bw, by + bh}, {bx, by + bh}}, {1, 1, 1});
+  cv.stroke_polyline({{bx, by}, {bx + bw, by}, {bx + bw, by + bh}, {bx, by + bh}}, {0.6, 0.6, 0.6}, 0.8, true);
+  int row = 0;
+  for (const auto& s : series) {
+    if (s.label.empty()) continue;
+    const double ly = by + 16 + 16 * row++;
+    cv.stroke_polyline({{bx + 6, ly - 4}, {bx + 26, ly - 4}}, s.colour, 2.0);
+    cv.text(bx + 30, ly, s.label, 11);
+  }
+}
 }  // namespace
 
 void save_line_plot(const std::string& path, const std::vector<PlotSeries>& series, const std::string& xlabel,
                     const std::string& ylabel, const std::string& title, bool log_x, bool log_y) {
-  const int W = 720, H = 480, L = 80, R = 30, T = 40, B = 60;
+  const int W = 720, H = 480, L = 80, R = 30, T = 48, B = 60;
   Canvas cv(W, H);
   auto tx = [&](double v) { return log_x ? std::log10(std::max(v, 1e-300)) : v; };
   auto ty = [&](double v) { return log_y ? std::log10(std::max(v, 1e-300)) : v; };
@@ -139,23 +176,19 @@ void save_line_plot(const std::string& path, const std::vector<PlotSeries>& seri
     cv.text(8, sy + 4, tick_label(vy), 11);
   }
   cv.text(L + (W - L - R) / 2.0 - 4.0 * xlabel.size() / 2, H - 15, xlabel, 13);
-  cv.text(8, T - 12, ylabel, 13);
-  cv.text(L + 10, 22, title, 14);
-  int legend = 0;
-  for (const auto& s : series) {
-    std::vector<std::pair<double, double>> pts;
+  cv.text(8, T - 10, ylabel, 13);
+  cv.text(L + 10, 20, title, 14);
+  std::vector<std::vector<std::pair<double, double>>> pts(series.size());
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const PlotSeries& s = series[k];
     for (std::size_t i = 0; i < s.x.size(); ++i)
-      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) pts.emplace_back(px(s.x[i]), py(s.y[i]));
+      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) pts[k].emplace_back(px(s.x[i]), py(s.y[i]));
     if (s.markers)
-      for (const auto& p : pts) cv.circle(p.first, p.second, 3, s.colour, 1.5);
+      for (const auto& p : pts[k]) cv.circle(p.first, p.second, 3, s.colour, 1.5);
     else
-      cv.stroke_polyline(pts, s.colour, 2.0);
-    if (!s.label.empty()) {
-      const double ly = T + 12 + 16 * legend++;
-      cv.stroke_polyline({{W - R - 170, ly - 4}, {W - R - 150, ly - 4}}, s.colour, 2.0);
-      cv.text(W - R - 145, ly, s.label, 11);
-    }
+      cv.stroke_polyline(pts[k], s.colour, 2.0);
   }
+  draw_legend(cv, series, pts, L + 6.0, T + 2.0, W - R - 4.0, H - B - 4.0);
   cv.save(path);
 }
 

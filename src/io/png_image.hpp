@@ -25,6 +25,7 @@ class Canvas {
   void stroke_polyline(const std::vector<std::pair<double, double>>& pts, Rgb c, double width = 1.0, bool closed = false);
   void circle(double x, double y, double r, Rgb c, double width = 1.0);
   void text(double x, double y, const std::string& s, double size = 12.0, Rgb c = {0, 0, 0});
+  double text_width(const std::string& s, double size = 12.0) const;  // advance of `s` in pixels
   // A vertical colour bar for colour_map with its end labels.
   void colour_bar(double x, double y, double w, double h, const std::string& low, const std::string& high);
   int width() const { return w_; }

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <sstream>
 
+#include "time/pattern_matrix.hpp"
+
 namespace segflow {
 namespace {
 
@@ -21,58 +23,37 @@ constexpr double kDeflate = 1e6;     // inert states' eigenvalue is moved to (1 
 // M(sigma) + sigma I on the system's pattern (diagonal added), one LU per sigma.
 class ShiftedJacobian {
  public:
-  explicit ShiftedJacobian(const SparsityPattern& p) : jac_(p), values_(p.nnz()) {
-    std::vector<Eigen::Triplet<double, int>> t;
-    for (std::size_t j = 0; j < p.n; ++j) {
-      t.emplace_back(static_cast<int>(j), static_cast<int>(j), 0.0);
-      for (long k = p.col_ptr[j]; k < p.col_ptr[j + 1]; ++k) t.emplace_back(static_cast<int>(p.row_idx[k]), static_cast<int>(j), 0.0);
-    }
-    A_.resize(static_cast<int>(p.n), static_cast<int>(p.n));
-    A_.setFromTriplets(t.begin(), t.end());  // duplicates (the diagonal) are summed: still zero
-    A_.makeCompressed();
-    auto slot = [&](long i, std::size_t j) {
-      const int* b = A_.innerIndexPtr() + A_.outerIndexPtr()[j];
-      const int* e = A_.innerIndexPtr() + A_.outerIndexPtr()[j + 1];
-      return static_cast<long>(std::lower_bound(b, e, static_cast<int>(i)) - A_.innerIndexPtr());
-    };
-    slot_.resize(p.nnz());
-    diag_.resize(p.n);
-    for (std::size_t j = 0; j < p.n; ++j) {
-      diag_[j] = slot(static_cast<long>(j), j);
-      for (long k = p.col_ptr[j]; k < p.col_ptr[j + 1]; ++k) slot_[static_cast<std::size_t>(k)] = slot(p.row_idx[k], j);
-    }
-    lu_.analyzePattern(A_);
-  }
+  explicit ShiftedJacobian(const SparsityPattern& p) : jac_(p), values_(p.nnz()), m_(p) { lu_.analyzePattern(m_.A); }
 
   // false when the LU fails (M(sigma) + sigma I exactly singular: sigma is a mode to round-off).
   bool set(FvSystem& sys, const std::vector<double>& c, double sigma) {
     f0_.resize(c.size());
     sys.rhs(0.0, c.data(), f0_.data());
     jac_.evaluate(sys, 0.0, c.data(), f0_.data(), values_.data());
-    double* a = A_.valuePtr();
-    std::fill(a, a + A_.nonZeros(), 0.0);
-    for (std::size_t k = 0; k < values_.size(); ++k) a[slot_[k]] += values_[k];
-    for (long d : diag_) a[d] += sigma;
+    m_.zero();
+    double* a = m_.values();
+    for (std::size_t k = 0; k < values_.size(); ++k) a[m_.slot[k]] += values_[k];
+    for (long d : m_.diag) a[d] += sigma;
     // A state nothing depends on (a zero column: e.g. a bed band's mean, which only books mass)
     // is an eigenvector of eigenvalue 0 for every sigma. Moving that eigenvalue far from the
     // shift deflates it exactly: the column holds the diagonal alone.
-    for (std::size_t j = 0; j < diag_.size(); ++j) {
+    const SpMat& A = m_.A;
+    for (std::size_t j = 0; j < m_.diag.size(); ++j) {
       bool inert = true;
-      for (long k = A_.outerIndexPtr()[j]; inert && k < A_.outerIndexPtr()[j + 1]; ++k)
-        inert = k == diag_[j] ? a[k] == sigma : a[k] == 0.0;
-      if (inert) a[diag_[j]] += kDeflate * sigma;
+      for (long k = A.outerIndexPtr()[j]; inert && k < A.outerIndexPtr()[j + 1]; ++k)
+        inert = k == m_.diag[j] ? a[k] == sigma : a[k] == 0.0;
+      if (inert) a[m_.diag[j]] += kDeflate * sigma;
     }
-    lu_.factorize(A_);
+    lu_.factorize(m_.A);
     return lu_.info() == Eigen::Success;
   }
-  const SpMat& matrix() const { return A_; }
+  const SpMat& matrix() const { return m_.A; }
   Vec solve(const Vec& b) const { return lu_.solve(b); }
 
  private:
   ColouredJacobian jac_;
   std::vector<double> values_, f0_;
-  SpMat A_;
-  std::vector<long> slot_, diag_;
+  PatternMatrix<double> m_;
   Eigen::SparseLU<SpMat> lu_;
 };
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "time/pattern_matrix.hpp"
+
 namespace segflow {
 namespace {
 
@@ -21,59 +23,39 @@ constexpr double kDeflate = 1e6;     // inert states' eigenvalue is moved this m
 // T(lambda) = J0 + D diag(e^{-lambda tau}) - lambda I on the pattern plus the diagonal.
 class CharacteristicMatrix {
  public:
-  CharacteristicMatrix(const DelaySystem& s, double scale) : s_(s), scale_(scale) {
+  CharacteristicMatrix(const DelaySystem& s, double scale) : s_(s), scale_(scale), m_(s.pattern) {
     const SparsityPattern& p = s.pattern;
-    std::vector<Eigen::Triplet<cplx, int>> t;
-    for (std::size_t j = 0; j < p.n; ++j) {
-      t.emplace_back(static_cast<int>(j), static_cast<int>(j), 0.0);
-      for (long k = p.col_ptr[j]; k < p.col_ptr[j + 1]; ++k) t.emplace_back(static_cast<int>(p.row_idx[k]), static_cast<int>(j), 0.0);
-    }
-    A_.resize(static_cast<int>(p.n), static_cast<int>(p.n));
-    A_.setFromTriplets(t.begin(), t.end());
-    A_.makeCompressed();
-    auto slot = [&](long i, std::size_t j) {
-      const int* b = A_.innerIndexPtr() + A_.outerIndexPtr()[j];
-      const int* e = A_.innerIndexPtr() + A_.outerIndexPtr()[j + 1];
-      return static_cast<long>(std::lower_bound(b, e, static_cast<int>(i)) - A_.innerIndexPtr());
-    };
-    slot_.resize(p.nnz());
-    diag_.resize(p.n);
     inert_.assign(p.n, true);
-    for (std::size_t j = 0; j < p.n; ++j) {
-      diag_[j] = slot(static_cast<long>(j), j);
-      for (long k = p.col_ptr[j]; k < p.col_ptr[j + 1]; ++k) {
-        slot_[static_cast<std::size_t>(k)] = slot(p.row_idx[k], j);
+    for (std::size_t j = 0; j < p.n; ++j)
+      for (long k = p.col_ptr[j]; k < p.col_ptr[j + 1]; ++k)
         if (s.J0[static_cast<std::size_t>(k)] != 0.0 || s.D[static_cast<std::size_t>(k)] != 0.0) inert_[j] = false;
-      }
-    }
-    lu_.analyzePattern(A_);
+    lu_.analyzePattern(m_.A);
   }
 
   bool set(cplx lambda) {
     const SparsityPattern& p = s_.pattern;
-    cplx* a = A_.valuePtr();
-    std::fill(a, a + A_.nonZeros(), cplx(0.0));
+    m_.zero();
+    cplx* a = m_.values();
     for (std::size_t j = 0; j < p.n; ++j) {
       const cplx g = s_.tau[j] > 0.0 ? std::exp(-lambda * s_.tau[j]) : cplx(0.0);
       for (long k = p.col_ptr[j]; k < p.col_ptr[j + 1]; ++k) {
         const auto kk = static_cast<std::size_t>(k);
-        a[slot_[kk]] += s_.J0[kk] + g * s_.D[kk];
+        a[m_.slot[kk]] += s_.J0[kk] + g * s_.D[kk];
       }
       // A state nothing depends on (a zero column, e.g. a bed band's mean) is an eigenvector of
       // T for eigenvalue -lambda: moved far from the shift, it cannot capture the iteration.
-      a[diag_[j]] -= inert_[j] ? cplx(kDeflate * scale_) : lambda;
+      a[m_.diag[j]] -= inert_[j] ? cplx(kDeflate * scale_) : lambda;
     }
-    lu_.factorize(A_);
+    lu_.factorize(m_.A);
     return lu_.info() == Eigen::Success;
   }
-  const SpMat& matrix() const { return A_; }
+  const SpMat& matrix() const { return m_.A; }
   Vec solve(const Vec& b) const { return lu_.solve(b); }
 
  private:
   const DelaySystem& s_;
   double scale_;
-  SpMat A_;
-  std::vector<long> slot_, diag_;
+  PatternMatrix<cplx> m_;
   std::vector<bool> inert_;
   Eigen::SparseLU<SpMat> lu_;
 };

@@ -112,4 +112,30 @@ TEST(GridSequencing, ContinuationFromANeighbourGivesTheIndependentRoot) {
   EXPECT_EQ(cont.t_steady, alone.t_steady);  // t_steady comes from the same companion run
 }
 
+TEST(GridSequencing, TSteadyFromTheTenTubeGridMatchesTheCaseGridsOwnIntegration) {
+  // The default (dem-fit) drum: t_steady comes from the time integration of a 10-tube grid
+  // (TumblerProblem::t_steady_resolution) while the steady IS comes from Newton on 14 and 28.
+  // Against the case grid's own time integration (no sequencing: warm-up and settling on 28),
+  // t_steady is within the 5 % asked of it (measured 0.0-1.2 %, validation/tumbler/NOTES.md,
+  // session 7); the steady IS is the same root either way.
+  auto load = [](std::vector<std::string> sets) {
+    std::vector<Override> o;
+    for (const auto& s : sets) o.push_back(parse_override(s));
+    return load_continuum_case(RawCase::from_file(resolve_case_path("tumbler")), o);
+  };
+  for (const auto& extra : std::vector<std::string>{"geometry.fill=0.5", "geometry.fill=0.3", "flow.rpm=6"}) {
+    auto L = load({extra});
+    const auto r = run_continuum(*L->problem, L->numerics);
+    auto Lr = load({extra, "numerics.grid_sequencing=false"});
+    const auto ref = run_continuum(*Lr->problem, Lr->numerics);
+    ASSERT_TRUE(r.newton.converged && ref.newton.converged) << extra;
+    EXPECT_EQ(r.t_steady_resolution, 10u) << r.path;
+    EXPECT_NE(r.path.find("t_steady and IS(t) from grid 10"), std::string::npos) << r.path;
+    ASSERT_GT(ref.t_steady, 0.0) << extra;
+    EXPECT_NEAR(r.t_steady, ref.t_steady, 0.05 * ref.t_steady) << extra;
+    EXPECT_NEAR(r.IS_steady, ref.IS_steady, 1e-6) << extra;
+    std::printf("%s: t_steady %.4f s (grid 10) vs %.4f s (grid 28)\n", extra.c_str(), r.t_steady, ref.t_steady);
+  }
+}
+
 }  // namespace

@@ -44,8 +44,11 @@ double cpu_s() {
 struct Run {
   double cpu = 0, wall = 0, IS = 0, t_steady = 0, decay = NAN;
   std::string decay_message;
-  std::size_t grid = 0;
-  std::string path;
+  std::size_t grid = 0, samples = 0, unknowns = 0;  // samples: IS(t) series length (CVODE steps + 1)
+  long newton_iters = 0, krylov_iters = 0, jac_evals = 0, residual_evals = 0;
+  bool newton = false, time_path = false;  // converged by Newton; fell back to the time path
+  std::vector<long> grid_iters;            // Newton iterations per grid of the sequence
+  std::string path, cvode;  // cvode: the time integration's statistics (the companion's, with grid sequencing)
 };
 
 const char* kShearCell =
@@ -90,9 +93,18 @@ Run run(const std::string& case_name, const std::vector<std::string>& sets, bool
   x.t_steady = r.t_steady;
   if (decay) decay_of(x, *L->problem, r);
   x.grid = L->problem->resolution();
+  x.unknowns = L->problem->system().size();
+  x.samples = r.t.size();
+  x.newton_iters = r.newton.iters, x.krylov_iters = r.newton.krylov_iters;
+  x.jac_evals = r.newton.jac_evals, x.residual_evals = r.newton.residual_evals;
+  x.newton = r.newton.converged;
+  x.time_path = r.path.find("time integration to steady state") != std::string::npos;
+  for (const auto& g : r.grids) x.grid_iters.push_back(g.newton_iters);
   x.path = r.path;
+  x.cvode = r.stats.summary();
   return x;
 }
+
 
 std::string stats(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -118,11 +130,45 @@ double shear_exact_IS() {
   return intensity_of_segregation(boxes).IS;
 }
 
+// `extremes repeats`: size ratios 0.2-0.9 and density ratios 1-20 on the default grid (the
+// thesis parameter set, as GridSequencing.ExtremesReachTheNewtonPathWithoutTimeIntegration),
+// round-robin over the configurations `repeats` times; one markdown row each. Extra sets
+// (e.g. numerics.t_steady=none) apply to every configuration.
+int extremes_table(int repeats, const std::vector<std::string>& extra) {
+  std::vector<std::pair<std::string, std::string>> cfg;
+  for (int k = 2; k <= 9; ++k) {
+    char b[64];
+    std::snprintf(b, sizeof b, "species2.d=%.1fe-3", 0.3 * k);
+    cfg.push_back({"size ratio 0." + std::to_string(k), b});
+  }
+  for (int q : {1, 2, 5, 10, 20}) cfg.push_back({"density ratio " + std::to_string(q), "species1.rho=" + std::to_string(7900.0 / q)});
+  std::vector<std::vector<double>> cpu(cfg.size()), wall(cfg.size());
+  std::vector<Run> last(cfg.size());
+  for (int rep = 0; rep < repeats; ++rep)
+    for (std::size_t i = 0; i < cfg.size(); ++i) {
+      std::vector<std::string> sets{"closure.parameter_set=thesis", cfg[i].second};
+      sets.insert(sets.end(), extra.begin(), extra.end());
+      last[i] = run("tumbler", sets);
+      cpu[i].push_back(last[i].cpu), wall[i].push_back(last[i].wall);
+    }
+  std::printf("| case | set | CPU s min / med / max | wall s min / med / max | IS | t_steady s | Newton | time path | series samples | Newton iters per grid |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  for (std::size_t i = 0; i < cfg.size(); ++i) {
+    const Run& x = last[i];
+    std::string it;
+    for (long n : x.grid_iters) it += (it.empty() ? "" : " / ") + std::to_string(n);
+    std::printf("| %s | `%s` | %s | %s | %.8f | %.3f | %s | %s | %zu | %s |\n", cfg[i].first.c_str(), cfg[i].second.c_str(),
+                stats(cpu[i]).c_str(), stats(wall[i]).c_str(), x.IS, x.t_steady, x.newton ? "yes" : "no",
+                x.time_path ? "yes" : "no", x.samples, it.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string out = argc > 1 ? argv[1] : "speed_accuracy";
   const int repeats = argc > 2 ? std::max(3, std::atoi(argv[2])) : 5;
+  if (argc > 3 && std::string(argv[3]) == "extremes") return extremes_table(repeats, {argv + 4, argv + argc});
   if (argc > 3 && std::string(argv[3]) == "one") {  // one configuration: --set overrides after `one`
     std::vector<std::string> sets(argv + 4, argv + argc);
     std::vector<double> cpu, wall;
@@ -131,8 +177,11 @@ int main(int argc, char** argv) {
       x = run("tumbler", sets);
       cpu.push_back(x.cpu), wall.push_back(x.wall);
     }
-    std::printf("CPU %s  wall %s  IS %.10f  t_steady %.4f  grid %zu\n%s\n", stats(cpu).c_str(), stats(wall).c_str(), x.IS,
-                x.t_steady, x.grid, x.path.c_str());
+    std::printf("CPU %s  wall %s  IS %.10f  t_steady %.4f  grid %zu (%zu unknowns)\n%s\n", stats(cpu).c_str(),
+                stats(wall).c_str(), x.IS, x.t_steady, x.grid, x.unknowns, x.path.c_str());
+    std::printf("final solve: %ld Newton, %ld GMRES iterations, %ld Jacobians, %ld residuals; series %zu samples\n",
+                x.newton_iters, x.krylov_iters, x.jac_evals, x.residual_evals, x.samples);
+    std::printf("time integration: %s\n", x.cvode.c_str());
     return 0;
   }
   if (argc > 3 && std::string(argv[3]) == "ab") {  // A/B alternated in one process: `ab setsA... / setsB...`
