@@ -21,15 +21,22 @@ declare -A points=(
   [dens016_rpm16]="16|--set material.rho=1300"
   [dens016_rpm32]="32|--set material.rho=1300"
   [size090_rpm32]="32|--set species2.rho=2500 --set species2.d_ratio=0.9 --set tumbler.particles=408"
+  [size090_rpm16]="16|--set species2.rho=2500 --set species2.d_ratio=0.9 --set tumbler.particles=408"
+  [size060_rpm32]="32|--set species2.rho=2500 --set species2.d_ratio=0.6 --set tumbler.particles=968 --set tumbler.filling=poured"
   [size090_rpm8]="8|--set species2.rho=2500 --set species2.d_ratio=0.9 --set tumbler.particles=408"
   [size060_rpm16]="16|--set species2.rho=2500 --set species2.d_ratio=0.6 --set tumbler.particles=968 --set tumbler.filling=poured"
+  # the size pair's 16 RPM point again with 6 revolutions (the stored 5-revolution run was still rising);
+  # its JSON is kept as size075_rpm16 (the older size_rpm16 stays, as the kinematics test reads it)
   [size_rpm16]="16|--set species2.rho=2500 --set species2.d_ratio=0.75 --set tumbler.particles=580"
+  # the same again for 12 revolutions (phases from 3): the size pair's IS at 16 RPM still rises after 6
+  [size075long_rpm16]="16|--set species2.rho=2500 --set species2.d_ratio=0.75 --set tumbler.particles=580 --set tumbler.revolutions=12"
   # the same size drum without its baffle: does the DEM's fall of IS with RPM come from the baffle?
   [sizenobaffle_rpm32]="32|--set species2.rho=2500 --set species2.d_ratio=0.75 --set tumbler.particles=580 --set tumbler.baffle=false"
   [sizenobaffle_rpm8]="8|--set species2.rho=2500 --set species2.d_ratio=0.75 --set tumbler.particles=580 --set tumbler.baffle=false"
 )
 labels=("$@")
-[ ${#labels[@]} -gt 0 ] || labels=(dens080_rpm32 size090_rpm32 sizenobaffle_rpm32 dens016_rpm16 size060_rpm16 dens050_rpm16 size_rpm16)
+[ ${#labels[@]} -gt 0 ] || labels=(dens080_rpm32 size090_rpm32 sizenobaffle_rpm32 dens016_rpm16 size060_rpm16 dens050_rpm16 size_rpm16
+                                  dens016_rpm32 size090_rpm16 size060_rpm32)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for label in "${labels[@]}"; do
