@@ -35,7 +35,7 @@ for id in $ids; do
   if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " =~ " $id " ]]; then continue; fi
   out=$here/dem/$id.json
   row=$(grep "^$id," "$here/points.csv")
-  IFS=, read -r _ _ rpm _ n x r rho1 rho2 revs dt _ <<<"$row"
+  IFS=, read -r _ _ rpm _ n x r rho1 rho2 revs dt _ filling _ <<<"$row"
   restart=()
   if [ -e "$out" ] && [ $force = 0 ]; then
     [ $extend = 1 ] || continue
@@ -49,7 +49,7 @@ for id in $ids; do
   fi
   sets=(--set tumbler.rpm=$rpm --set tumbler.particles=$n --set tumbler.species2_fraction=$x
         --set species2.d_ratio=$r --set material.rho=$rho1 --set species2.rho=$rho2
-        --set tumbler.revolutions=$revs --set dem.dt=$dt)
+        --set tumbler.revolutions=$revs --set dem.dt=$dt --set tumbler.filling="${filling:-lattice}")
   cmd="OMP_NUM_THREADS=1 segflow dem --case cases/matrix_dem.toml --json --threads 1 --quiet ${sets[*]} --out $id.h5"
   [ ${#restart[@]} = 0 ] || cmd="$cmd --restart $id.ckpt.h5 (the checkpoint of the run in continued_from)"
   echo "$(date -u +%FT%TZ) start $id: $cmd"
