@@ -21,7 +21,7 @@ class RheologyFamilyClosure final : public Closure {
   RheologyFamilyClosure(const ParamValues& p, const ClosureContext& ctx) : m_(*ctx.mixture) {
     const WetCorrection wet = m_.wet() ? WetCorrection{m_.surface_tension, p["alpha"]} : WetCorrection{};
     if (m_.differs_in_density()) {
-      density_.emplace(m_, ctx.rheology, p["beta"], p["k"], wet, p["beta_wet"]);
+      density_.emplace(m_, ctx.rheology, p["beta"], p["k"], wet, p["beta_wet"], p["rho_power"]);
       terms_.push_back("density: Eq. 4-9" + std::string(wet.active() ? "/7-9" : "") + ", because the densities differ: " + density_->summary());
     }
     if (m_.differs_in_size()) {
@@ -66,6 +66,7 @@ const ClosureRegistry::Registration registration({
     "plane shear or thin flowing layers, I in [0.1, 1.4]; each term within its own regime (see terms)",
     {{"beta", "-", 1.0, 0.0, 100.0, "density term: drag parameter beta (beta_dry when wet)", true},
      {"k", "-", 6.0, 0.0, 100.0, "density term: constant of Eq. 4-9", true},
+     {"rho_power", "-", 0.5, 0.0, 2.0, "density term: exponent q of (rho - 1)/rho^q (Eq. 4-9: 1/2)", false},
      {"beta_wet", "-", 0.0, 0.0, 100.0, "density term, wet: beta_wet (Eq. 7-9)", false},
      {"alpha", "-", 10.0, 0.0, 1000.0, "wet: F_z = alpha pi d^2 P / 4", true},
      {"A", "-", 2.6, 0.0, 100.0, "size term: Stokes drag correction", true},

@@ -56,7 +56,11 @@ FitResult fit_density_prefactor(const RheologyData& data, const ParamValues& rhe
   if (opt.fixed.has("beta")) beta = opt.fixed["beta"];
   if (!(beta > 0)) throw InputError("k fit: beta must be > 0 (got " + num(beta) + ")");
   if (opt.fixed.has("k")) throw InputError("k fit: k is fixed (--set k); nothing to fit");
-  // Fit in the rescaled velocity of Fig. 4.5(b), V = |w_s| beta sqrt(rho) / (sqrt(g_n d) (rho - 1)),
+  // The density ratio's exponent q (closure.rho_power, Eq. 4-9: 1/2) is held: runs at one ratio
+  // cannot determine it (validation/fit/density_ratio.py measures it from runs at several).
+  const double q = opt.fixed.has("rho_power") ? opt.fixed["rho_power"] : 0.5;
+  if (!(q >= 0.0 && q <= 2.0)) throw InputError("k fit: rho_power must be in [0, 2] (got " + num(q) + ")");
+  // Fit in the rescaled velocity of Fig. 4.5(b), V = |w_s| beta rho^q / (sqrt(g_n d) (rho - 1)),
   // whose model z(I) I / k is a function of I alone; errors are rescaled with the values.
   RheologyData scaled;
   for (const auto& p : data.points) {
@@ -69,7 +73,7 @@ FitResult fit_density_prefactor(const RheologyData& data, const ParamValues& rhe
     if (rho == 1.0) throw InputError(p.source + ": rho_ratio = 1: no density contrast, so w_s says nothing about k");
     const double g = std::isfinite(p.g_n) ? p.g_n : kDefaultG;
     if (!(g > 0)) throw InputError(p.source + ": g_n = " + num(g) + " must be > 0");
-    const double s = beta * std::sqrt(rho) / (std::sqrt(g * p.d) * (rho - 1.0));
+    const double s = beta * (q == 0.5 ? std::sqrt(rho) : std::pow(rho, q)) / (std::sqrt(g * p.d) * (rho - 1.0));
     RheologyPoint q = p;
     q.w_s = std::abs(p.w_s) * s;
     q.w_s_err = p.w_s_err * s;
@@ -78,7 +82,8 @@ FitResult fit_density_prefactor(const RheologyData& data, const ParamValues& rhe
   const Column c = select(scaled, "k", "w_s", &RheologyPoint::w_s, &RheologyPoint::w_s_err, true);
   Problem pr;
   pr.function = "k";
-  pr.equation = "|w_s| = sqrt(g_n d) z(I) I (rho - 1) / (k beta sqrt(rho)), z(I) fixed";
+  pr.equation = q == 0.5 ? "|w_s| = sqrt(g_n d) z(I) I (rho - 1) / (k beta sqrt(rho)), z(I) fixed"
+                         : "|w_s| = sqrt(g_n d) z(I) I (rho - 1) / (k beta rho^" + num(q) + "), z(I) fixed";
   pr.names = {"k", "beta"};
   pr.p0.resize(2);
   pr.p0 << 6.0, beta;

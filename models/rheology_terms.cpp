@@ -18,10 +18,12 @@ void WetCorrection::check(double d, double P, const std::string& model, std::vec
 }
 
 RheologyDensityTerm::RheologyDensityTerm(const Mixture& m, const ParamValues& rheology, double beta, double k,
-                                         WetCorrection wet, double beta_wet)
-    : m_(m), rf_(rheology), beta_total_(beta + (wet.active() ? beta_wet : 0.0)), k_(k), wet_(wet) {
+                                         WetCorrection wet, double beta_wet, double rho_power)
+    : m_(m), rf_(rheology), beta_total_(beta + (wet.active() ? beta_wet : 0.0)), k_(k), rho_power_(rho_power), wet_(wet) {
   const double rho = m.rho_heavy() / m.rho_light();  // Ch. 4-7 sense: > 1
-  density_factor_ = density_sign(m) * (rho - 1.0) / (k_ * beta_total_ * std::sqrt(rho));
+  // q = 1/2 exactly keeps Eq. 4-9's sqrt (bit-identical to the thesis' form).
+  const double rho_q = rho_power == 0.5 ? std::sqrt(rho) : std::pow(rho, rho_power);
+  density_factor_ = density_sign(m) * (rho - 1.0) / (k_ * beta_total_ * rho_q);
 }
 
 double RheologyDensityTerm::w_s(const FlowState& s) const {
@@ -39,7 +41,8 @@ void RheologyDensityTerm::check(const FlowState& s, const std::string& model, st
 
 std::string RheologyDensityTerm::summary() const {
   return "rho_heavy/rho_light = " + format_number(m_.rho_heavy() / m_.rho_light()) +
-         ", beta = " + format_number(beta_total_) + ", k = " + format_number(k_);
+         ", beta = " + format_number(beta_total_) + ", k = " + format_number(k_) +
+         (rho_power_ == 0.5 ? std::string() : ", rho_power = " + format_number(rho_power_));
 }
 
 RheologySizeTerm::RheologySizeTerm(const Mixture& m, const ParamValues& rheology, Constants k, WetCorrection wet)

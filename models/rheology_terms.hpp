@@ -34,11 +34,14 @@ struct WetCorrection {
 };
 
 // Density term, Eq. 4-9 / 5-1 / 7-8 (dry) and 7-9 with z_adj (wet):
-//   w_s = +-sqrt(g_n d) z(I) I (rho - 1) / (k beta sqrt(rho)),  rho = rho_heavy/rho_light > 1.
+//   w_s = +-sqrt(g_n d) z(I) I (rho - 1) / (k beta rho^q),  rho = rho_heavy/rho_light > 1.
+// Eq. 4-9 has q = 1/2 (closure.rho_power; the thesis fits one ratio, Fig. 4.5). segflow's DEM
+// intruders at ratios 1.9-3.16 measure q (validation/fit/density_ratio.py); the dem-fit set
+// carries that value, and k fitted at it.
 class RheologyDensityTerm {
  public:
   RheologyDensityTerm(const Mixture& m, const ParamValues& rheology, double beta, double k, WetCorrection wet,
-                      double beta_wet);
+                      double beta_wet, double rho_power = 0.5);
   double w_s(const FlowState& s) const;
   void check(const FlowState& s, const std::string& model, std::vector<std::string>& out) const;
   std::string summary() const;
@@ -46,9 +49,9 @@ class RheologyDensityTerm {
  private:
   Mixture m_;
   RheologyFunctions rf_;
-  double beta_total_, k_;
+  double beta_total_, k_, rho_power_;
   WetCorrection wet_;
-  double density_factor_;  // sign (rho - 1)/(k beta sqrt(rho))
+  double density_factor_;  // sign (rho - 1)/(k beta rho^q)
 };
 
 // Size term, Eq. 6-5...6-9 with the r -> 1 limit of src/physics.md §8 D1 (see rheology_size.cpp):

@@ -18,7 +18,7 @@ class RheologyWetClosure final : public Closure {
   RheologyWetClosure(const ParamValues& p, const ClosureContext& ctx)
       : m_(*ctx.mixture),
         term_(*ctx.mixture, ctx.rheology, p["beta"], p["k"], WetCorrection{ctx.mixture->surface_tension, p["alpha"]},
-              p["beta_wet"]) {}
+              p["beta_wet"], p["rho_power"]) {}
   double w_s(const FlowState& s) const override { return term_.w_s(s); }
   bool has_dws_dc() const override { return true; }
   double dws_dc(const FlowState&) const override { return 0.0; }
@@ -53,6 +53,7 @@ const ClosureRegistry::Registration registration({
     {{"beta", "-", 1.0, 0.0, 100.0, "dry drag parameter beta_dry", true},
      {"beta_wet", "-", 0.0, 0.0, 100.0, "wet drag parameter beta_wet (fitted; the thesis gives no value)", false},
      {"k", "-", 6.0, 0.0, 100.0, "constant of Eq. 4-9 (as rheology-density)", true},
+     {"rho_power", "-", 0.5, 0.0, 2.0, "density term: exponent q of (rho - 1)/rho^q (Eq. 4-9: 1/2)", false},
      {"alpha", "-", 10.0, 0.0, 1000.0, "collision force F_z = alpha pi d^2 P / 4 (Ch. 7: 10)", true}},
     [](const ParamValues& p, const ClosureContext& ctx) -> std::unique_ptr<Closure> {
       return std::make_unique<RheologyWetClosure>(p, ctx);

@@ -181,11 +181,12 @@ ParamValues parse_fixes() {
       used = 0;
     }
     if (used != o.value.size()) throw InputError("--fix " + s + ": '" + o.value + "' is not a number");
-    bool known = o.path == "beta" || o.path == "A" || o.path == "C" || o.path == "phi0" || o.path == "lambda_power";
+    bool known = o.path == "beta" || o.path == "rho_power" || o.path == "A" || o.path == "C" || o.path == "phi0" ||
+                 o.path == "lambda_power";
     for (const auto& spec : rheology_param_specs()) known = known || spec.name == o.path;
     if (!known)
       throw InputError("--fix " + s + ": unknown name '" + o.path +
-                       "'; allowed: the [rheology] names, beta, A, C, phi0, lambda_power");
+                       "'; allowed: the [rheology] names, beta, rho_power, A, C, phi0, lambda_power");
     v.set(o.path, x, SourcePos{"<command line>", 0, 0});
   }
   return v;
@@ -282,6 +283,7 @@ std::string set_toml(const Fits& f, const Provenance& pv) {
       if (p.fitted && std::isfinite(p.se)) (r.function == "k" ? se_c : se_r) << p.name << " = " << fmt(p.se, "%.4g") << "\n";
   const FitResult& k = f.rheology.back();
   os << "\n[closure]\nk = " << fmt(k.value("k"), "%.17g") << "\nbeta = " << fmt(k.value("beta"), "%.17g") << "\n";
+  if (f.fixed.has("rho_power")) os << "rho_power = " << fmt(f.fixed["rho_power"], "%.17g") << "\n";
   for (const auto& p : f.size.params) {
     os << p.name << " = " << fmt(p.value, "%.17g") << "\n";
     if (p.fitted && std::isfinite(p.se)) se_c << p.name << " = " << fmt(p.se, "%.4g") << "\n";
@@ -289,6 +291,8 @@ std::string set_toml(const Fits& f, const Provenance& pv) {
   os << "\n[standard_error.rheology]\n" << se_r.str() << "\n[standard_error.closure]\n" << se_c.str();
   os << "\n[notes]\n\"closure.beta\" = \"held fixed: density intruders determine only k beta\"\n"
         "\"closure.phi0, closure.lambda_power\" = \"held fixed (0.74; 0: the passage factor is a probability)\"\n";
+  if (f.fixed.has("rho_power"))
+    os << "\"closure.rho_power\" = \"held fixed by --fix (k is fitted at it); runs at one density ratio cannot determine it\"\n";
   for (const auto& s : rheology_param_specs()) {
     const bool held = std::find(f.held.begin(), f.held.end(), "rheology." + s.name) != f.held.end();
     if (held) os << "\"rheology." << s.name << "\" = \"held at the thesis' value: fewer than 2 confined points determine it\"\n";
@@ -455,7 +459,7 @@ const Commands::Registration reg(
            ->delimiter(',');
        sub.add_option("--size-pressure", opt.size_pressure, "size runs' lid pressure, Pa (default 1000)");
        sub.add_option("--seed", opt.seed, "shear.seed of every run (default 1)");
-       sub.add_option("--fix", opt.fixes, "hold a parameter fixed: NAME=VALUE ([rheology] names, beta, A, C)")
+       sub.add_option("--fix", opt.fixes, "hold a parameter fixed: NAME=VALUE ([rheology] names, beta, rho_power, A, C)")
            ->take_all();
        sub.add_option("--name", opt.name, "name of the parameter set (default: calibrated)");
        sub.add_option("--out", opt.out, "prefix of the outputs (default: segflow_calibration)");

@@ -96,6 +96,25 @@ HAND_COMPUTED_TEST(RheologyDensity, "rheology-density") {
   for (double I : {0.6, 1.0, 3.0}) EXPECT_NEAR(t.w_s(state(0.5, 10, 78, I)), at_Ic, 4e-16 * at_Ic);
 }
 
+// closure.rho_power = q generalises Eq. 4-9's sqrt(rho) to rho^q (validation/fit/density_ratio.py):
+// q = 0.2, rho = 2.076923077: rho^0.2 = 1.157401611, factor 1.076923077 / (6 * 1.157401611) = 0.1550776998;
+// I = 1.0: 0.2971363323 * 0.1550776998 = 4.607921894e-2 m/s; I = 0.25: times 0.6299605249 = 2.902808895e-2.
+// q = 0.5 given explicitly is Eq. 4-9 itself, to the bit.
+TEST(RheologyDensityPower, HandValuesAndTheThesisLimit) {
+  ParamValues q02;
+  q02.set("rho_power", 0.2);
+  ClosureUnderTest t("rheology-density", density_mixture(), q02);
+  EXPECT_REL(t.w_s(state(0.5, 10, 78, 1.0)), 4.607921894e-2);
+  EXPECT_REL(t.w_s(state(0.5, 10, 78, 0.25)), 2.902808895e-2);
+  ClosureUnderTest fam("rheology", density_mixture(), q02);
+  EXPECT_REL(fam.w_s(state(0.5, 10, 78, 1.0)), 4.607921894e-2);
+  ParamValues q05;
+  q05.set("rho_power", 0.5);
+  ClosureUnderTest half("rheology-density", density_mixture(), q05), plain("rheology-density", density_mixture());
+  EXPECT_EQ(half.w_s(state(0.5, 10, 78, 0.25)), plain.w_s(state(0.5, 10, 78, 0.25)));
+  EXPECT_REL(plain.w_s(state(0.5, 10, 78, 1.0)), 3.700658292e-2);
+}
+
 HAND_COMPUTED_TEST(RheologySize, "rheology-size") {
   ClosureUnderTest t("rheology-size", size_mixture());
   // r = 1/2, d_l = 9 mm, A = 2.6, C = 2.7, phi0 = 0.74, lambda_power = 2, T_bar = I^-1/2 (the thesis set).
