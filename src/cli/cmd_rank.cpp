@@ -14,6 +14,7 @@
 #include "cli/rank_plot.hpp"
 #include "cli/rank_sources.hpp"
 #include "io/atomic_file.hpp"
+#include "io/json_number.hpp"
 #include "models/rank_table.hpp"
 
 namespace segflow::cli {
@@ -33,8 +34,6 @@ std::string g(double v, const char* f = "%.4g") {
   std::snprintf(b, sizeof b, f, v);
   return b;
 }
-
-nlohmann::json num_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 DerivedColumns derived_columns(const RankResult& r) {
   DerivedColumns d;
@@ -85,7 +84,7 @@ nlohmann::json ranking_json(const std::vector<RankPoint>& pts, const RankResult&
     nlohmann::json e = {{"closure", c.closure}, {"ranked", c.ranked}, {"note", c.note}};
     if (c.ranked)
       e.update({{"rank", c.rank}, {"n", c.stats.n}, {"r_s", c.stats.r_s}, {"abs_r_s", std::abs(c.stats.r_s)},
-                {"se_bootstrap", num_or_null(c.stats.se)}, {"p_value", c.stats.p_value}, {"p_exact", c.stats.p_exact},
+                {"se_bootstrap", json_number(c.stats.se)}, {"p_value", c.stats.p_value}, {"p_exact", c.stats.p_exact},
                 {"p_first", c.p_first}, {"r_s_printed_form", c.r_s_closed ? nlohmann::json(*c.r_s_closed) : nlohmann::json()},
                 {"r_s_mid_layer", c.r_s_mid ? nlohmann::json(*c.r_s_mid) : nlohmann::json()}});
     cl.push_back(e);
@@ -94,18 +93,18 @@ nlohmann::json ranking_json(const std::vector<RankPoint>& pts, const RankResult&
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const auto& p = pts[i];
     const auto& f = r.flows[i];
-    nlohmann::json e = {{"label", p.label}, {"source", p.source}, {"IS", p.IS}, {"IS_se", num_or_null(p.IS_se)},
+    nlohmann::json e = {{"label", p.label}, {"source", p.source}, {"IS", p.IS}, {"IS_se", json_number(p.IS_se)},
                         {"drum_diameter_m", p.drum_diameter}, {"rpm", p.rpm}, {"fill", p.fill},
                         {"rho1_kg_m3", p.rho1}, {"rho2_kg_m3", p.rho2}, {"d1_m", p.d1}, {"d2_m", p.d2}, {"c1", p.c1},
-                        {"theta_deg", p.theta_deg}, {"theta_s_deg", num_or_null(p.theta_s_deg)},
+                        {"theta_deg", p.theta_deg}, {"theta_s_deg", json_number(p.theta_s_deg)},
                         {"shear_rate_used_1_s", f.shear_rate}, {"pressure_eq3_11_Pa", f.pressure_grain},
                         {"pressure_mid_layer_Pa", f.pressure_mid}, {"delta0_m", f.delta0}};
-    if (!p.run_closure.empty()) e["run"] = {{"closure", p.run_closure}, {"f_over_f_crit_mid_layer", num_or_null(p.run_f_ratio)}};
+    if (!p.run_closure.empty()) e["run"] = {{"closure", p.run_closure}, {"f_over_f_crit_mid_layer", json_number(p.run_f_ratio)}};
     for (const auto& c : r.closures) {
       if (c.general.empty()) continue;
-      e["f_over_f_crit"][c.closure] = {{"general", num_or_null(c.general[i])},
-                                       {"printed_form", c.closed.empty() ? nlohmann::json() : num_or_null(c.closed[i])},
-                                       {"mid_layer", num_or_null(c.mid[i])}};
+      e["f_over_f_crit"][c.closure] = {{"general", json_number(c.general[i])},
+                                       {"printed_form", c.closed.empty() ? nlohmann::json() : json_number(c.closed[i])},
+                                       {"mid_layer", json_number(c.mid[i])}};
     }
     pj.push_back(e);
   }

@@ -6,6 +6,7 @@
 #include "dem/dem_case.hpp"
 #include "dem/impact.hpp"
 #include "dem/scene.hpp"
+#include "io/json_number.hpp"
 
 namespace segflow::dem {
 namespace {
@@ -45,7 +46,7 @@ nlohmann::json run(const Case& c, const SceneContext&, Hdf5File& out) {
   j["contact_time"] = r.contact_time;
   j["max_overlap"] = r.max_overlap;
   j["peak_force"] = r.peak_force;
-  j["yield_velocity"] = std::isfinite(r.yield_velocity) ? nlohmann::json(r.yield_velocity) : nlohmann::json(nullptr);
+  j["yield_velocity"] = json_number(r.yield_velocity);
   if (std::isfinite(r.yield_velocity) && r.yield_velocity > 0)
     j["restitution_thornton_analytic"] = thornton_restitution(r.yield_velocity / (s.velocity * std::cos(s.angle_deg * M_PI / 180.0)));
   const HertzPrediction hp = hertz_prediction(r.E_star, r.R_star, r.m_star, s.velocity * std::cos(s.angle_deg * M_PI / 180.0));

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "io/atomic_file.hpp"
+#include "io/json_number.hpp"
 
 namespace segflow::dem::scenes::shear_cell {
 
@@ -203,12 +204,11 @@ void summary_rheology(nlohmann::json& j, Record& rec, const Cell& cell, const Sp
 void summary_segregation(nlohmann::json& j, const Case& c, const Spec& sp, const IntruderFit& r) {
   const double sqrt_gd = std::sqrt(sp.g * sp.d);
   const double rho_ratio = sp.intr.rho / sp.bulk.rho;
-  auto num_or_null = [](double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); };
   j["segregation_velocity"] = r.ws;  // signed dy/dt, m/s (< 0: sinking)
   j["segregation_velocity_se"] = r.ws_se;
   j["intruders_fitted"] = static_cast<long>(r.slopes.size());
-  j["segregation_velocity_window"] = num_or_null(r.ww);
-  j["segregation_velocity_window_se"] = num_or_null(r.ww_se);
+  j["segregation_velocity_window"] = json_number(r.ww);
+  j["segregation_velocity_window_se"] = json_number(r.ww_se);
   j["window_strain"] = c.real("intruder.window_strain");
   j["segregation_velocity_scaled"] = std::abs(r.ws) / sqrt_gd;
   // Fig. 4.5(b): |v_s|/sqrt(g d) rescaled by the density scaling of Eq. 4-7, sqrt(rho)/(rho - 1).

@@ -3,14 +3,14 @@
 
 #include "dem/scenes/tumbler/phase.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/json_number.hpp"
 
 namespace segflow::dem::scenes {
 
 namespace {
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 nlohmann::json nums(const std::vector<double>& v) {
   nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(num(x));
+  for (double x : v) a.push_back(json_number(x));
   return a;
 }
 // The column whose centre is nearest the chord centre.
@@ -65,7 +65,7 @@ nlohmann::json phase_summary(const PhaseAverage& pa) {
     is.push_back(pa.is_mean(p));
     ang.push_back(pa.angle_mean(p));
     const BaffleCut bc = pa.cut(p);
-    cuts.push_back({{"xi_from", num(bc.xi_from)}, {"xi_to", num(bc.xi_to)}, {"depth_fraction", bc.depth_fraction}});
+    cuts.push_back({{"xi_from", json_number(bc.xi_from)}, {"xi_to", json_number(bc.xi_to)}, {"depth_fraction", bc.depth_fraction}});
     thick.push_back(L.thickness[ic]);
     flux.push_back(L.flux[ic]);
     surf.push_back(L.surface[ic]);
@@ -85,13 +85,13 @@ nlohmann::json phase_summary(const PhaseAverage& pa) {
   j["cut"] = cuts;
   j["baffle_tip_root"] = baf;  // per phase: tip xi, tip eta, root xi, root eta (m)
   j["profiles"] = {{"xi", nums(xi)}, {"surface", prof_s}, {"layer_thickness", prof_t}, {"layer_flux", prof_q}};
-  j["centre_xi"] = num(pa.xi_centre(ic));
+  j["centre_xi"] = json_number(pa.xi_centre(ic));
   j["layer_thickness_centre"] = nums(thick);
   j["layer_flux_centre"] = nums(flux);
   j["surface_centre"] = nums(surf);
-  j["IS_period_mean"] = num(pi.mean);
-  j["IS_period_min"] = num(pi.min);
-  j["IS_period_max"] = num(pi.max);
+  j["IS_period_mean"] = json_number(pi.mean);
+  j["IS_period_min"] = json_number(pi.min);
+  j["IS_period_max"] = json_number(pi.max);
   j["phases_used"] = pi.phases_used;
   return j;
 }
