@@ -64,7 +64,7 @@ int sweep() {
       parallel::launched_by_mpi()
           ? parallel::run_sweep_mpi(path, base, axes, rule, jobs_opt->count() ? jobs : 1, !quiet)
           : parallel::table_of(run_sweep(path, base, axes, jobs, !quiet, rule));
-  if (!t.root) return t.exit_code;  // rank 0 writes and reports
+  if (!t.root) return 0;  // rank 0 writes, reports and sets the exit status
   write_text_atomically(out, t.csv);  // a full disk is exit 3 and leaves no file
   if (!no_plots) write_plot(t, path);
   std::cout << "sweep: " << t.ok.size() << " runs (" << t.failed << " failed) in " << t.wall_s << " s";

@@ -195,12 +195,11 @@ std::vector<UnitResult> dispatch(const Job& job, int ranks, bool progress_bar) {
   return results;
 }
 
-// The job's exit status from rank 0 to everyone, waited for gently (this is also the final barrier).
-int share_status(int status) {
+// The final barrier, waited for gently: every rank has sent and received all it will.
+void final_barrier() {
   MPI_Request req;
-  MPI_Ibcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD, &req);
+  MPI_Ibarrier(MPI_COMM_WORLD, &req);
   wait_gently(req);
-  return status;
 }
 
 struct MpiSession {
@@ -241,8 +240,11 @@ SweepTable run_sweep_mpi(const std::string& case_path, const std::vector<Overrid
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
   if (rank != 0) {
+    // Rank 0 alone reports and sets the job's exit status. A rank > 0 ending non-zero makes mpirun
+    // kill the job, and under load that killed rank 0 after MPI_Finalize, before it printed its
+    // error or wrote its CSV (MpiSweep.BadPointIsAnInputErrorWithNoOutput lost the message).
+    final_barrier();
     t.root = false;
-    t.exit_code = share_status(0);
     return t;
   }
   std::string error;
@@ -263,7 +265,7 @@ SweepTable run_sweep_mpi(const std::string& case_path, const std::vector<Overrid
     }
     for (auto ok : t.ok) t.failed += !ok;
   }
-  share_status(status != 0 ? status : (t.failed ? 3 : 0));
+  final_barrier();
   if (status == 2) throw InputError(error);
   if (status == 1) throw std::runtime_error(error);
   t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

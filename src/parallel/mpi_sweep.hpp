@@ -16,8 +16,7 @@ namespace segflow::parallel {
 
 // The tabulated outcome of a sweep, serial or distributed: what `segflow sweep` writes.
 struct SweepTable {
-  bool root = true;   // false on ranks > 0, which write nothing
-  int exit_code = 0;  // on ranks > 0: the job's status as rank 0 decided it
+  bool root = true;  // false on ranks > 0, which write nothing and end with status 0
   std::vector<SweepAxis> axes;
   std::string csv;
   std::vector<std::uint8_t> ok;  // per point, row-major
