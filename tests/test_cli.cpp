@@ -1,49 +1,27 @@
 // The command line end to end: exit codes, error positions, no output on bad input, JSON keys.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <hdf5.h>
-#include <sys/wait.h>
+
+#include "tests/cli_run.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CmdResult {
-  int status = -1;
-  std::string output;  // stdout + stderr
-};
+using segflow::test::CliResult;
+using segflow::test::run_segflow;
 
-CmdResult run(const std::string& args, const fs::path& cwd) {
-  const std::string cmd = "cd '" + cwd.string() + "' && '" SEGFLOW_BINARY "' " + args + " 2>&1";
-  CmdResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-class Cli : public ::testing::Test {
+class Cli : public segflow::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("segflow_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
   bool dir_is_empty_except(const std::string& keep) const {
     for (const auto& e : fs::directory_iterator(dir_))
       if (e.path().filename() != keep) return false;
     return true;
   }
-  fs::path dir_;
 };
 
 const char* kGood = R"([geometry]
@@ -70,25 +48,25 @@ TEST_F(Cli, BadInputExitsTwoWithPositionAndWritesNothing) {
   };
   for (const auto& b : cases) {
     write("bad.toml", std::string(kGood) + b.append);
-    const CmdResult r = run("--case bad.toml --out out.h5", dir_);
+    const CliResult r = run_segflow("--case bad.toml --out out.h5", dir_);
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find(b.expect), std::string::npos) << r.output;
     EXPECT_TRUE(dir_is_empty_except("bad.toml")) << b.append;
   }
   write("bad.toml", kGood);
-  const CmdResult m = run("--case bad.toml --model nosuch --out out.h5", dir_);  // unknown model name
+  const CliResult m = run_segflow("--case bad.toml --model nosuch --out out.h5", dir_);  // unknown model name
   EXPECT_EQ(m.status, 2) << m.output;
   EXPECT_NE(m.output.find("one of"), std::string::npos) << m.output;
   EXPECT_NE(m.output.find("constant"), std::string::npos) << m.output;
   EXPECT_TRUE(dir_is_empty_except("bad.toml"));
-  EXPECT_EQ(run("check bad.toml --set flow.pressure=-3", dir_).status, 2);
-  EXPECT_EQ(run("--case no_such_case", dir_).status, 2);
-  EXPECT_EQ(run("--no-such-flag", dir_).status, 2);
+  EXPECT_EQ(run_segflow("check bad.toml --set flow.pressure=-3", dir_).status, 2);
+  EXPECT_EQ(run_segflow("--case no_such_case", dir_).status, 2);
+  EXPECT_EQ(run_segflow("--no-such-flag", dir_).status, 2);
 }
 
 TEST_F(Cli, JsonSummaryHasTheStableKeysAndOutputExists) {
   write("good.toml", kGood);
-  const CmdResult r = run("--case good.toml --out res.h5 --json", dir_);
+  const CliResult r = run_segflow("--case good.toml --out res.h5 --json", dir_);
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   for (const char* k : {"IS_steady", "IS_steady_normalized", "t_steady", "mass_error", "c_min", "c_max", "solver",
@@ -117,19 +95,19 @@ TEST_F(Cli, JsonSummaryHasTheStableKeysAndOutputExists) {
 }
 
 TEST_F(Cli, NamedCasesResolveAndHelpWorks) {
-  const CmdResult r = run("check shear_cell", dir_);
+  const CliResult r = run_segflow("check shear_cell", dir_);
   EXPECT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(run("--help", dir_).status, 0);
-  EXPECT_EQ(run("describe constant", dir_).status, 0);
-  const CmdResult l = run("list models", dir_);
+  EXPECT_EQ(run_segflow("--help", dir_).status, 0);
+  EXPECT_EQ(run_segflow("describe constant", dir_).status, 0);
+  const CliResult l = run_segflow("list models", dir_);
   EXPECT_EQ(l.status, 0);
   EXPECT_NE(l.output.find("constant"), std::string::npos);
-  EXPECT_EQ(run("describe nosuchmodel", dir_).status, 2);
+  EXPECT_EQ(run_segflow("describe nosuchmodel", dir_).status, 2);
 }
 
 TEST_F(Cli, NumericalFailureExitsThreeWithFlagAndStatistics) {
   write("good.toml", kGood);
-  const CmdResult r = run("--case good.toml --out res.h5 --set numerics.max_steps=10 --set numerics.t_end=1e6", dir_);
+  const CliResult r = run_segflow("--case good.toml --out res.h5 --set numerics.max_steps=10 --set numerics.t_end=1e6", dir_);
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("CV_TOO_MUCH_WORK"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("steps"), std::string::npos) << r.output;
@@ -138,11 +116,11 @@ TEST_F(Cli, NumericalFailureExitsThreeWithFlagAndStatistics) {
 
 TEST_F(Cli, TumblerMainJobHasTheShearCellKeysAndWritesItsFiles) {
   // `segflow --case tumbler --model rheology`: the user's main job, through the installed front end.
-  const CmdResult r = run("--case tumbler --model rheology --out drum.h5 --json", dir_);
+  const CliResult r = run_segflow("--case tumbler --model rheology --out drum.h5 --json", dir_);
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   write("good.toml", kGood);
-  const CmdResult s = run("--case good.toml --out cell.h5 --json", dir_);
+  const CliResult s = run_segflow("--case good.toml --out cell.h5 --json", dir_);
   ASSERT_EQ(s.status, 0) << s.output;
   const auto js = nlohmann::json::parse(s.output);
   for (const auto& [k, v] : js.items()) EXPECT_TRUE(j.contains(k)) << "shear-cell key missing in the tumbler: " << k;
@@ -174,7 +152,7 @@ TEST_F(Cli, TumblerMainJobHasTheShearCellKeysAndWritesItsFiles) {
   for (const char* a : {"segflow_version", "case_resolved_toml", "IS_steady", "path"}) EXPECT_GT(H5Aexists(f, a), 0) << a;
   H5Fclose(f);
   // The readable summary names the regime and the closure terms.
-  const CmdResult t = run("--case tumbler --model rheology --out drum2.h5 --no-plots --quiet", dir_);
+  const CliResult t = run_segflow("--case tumbler --model rheology --out drum2.h5 --no-plots --quiet", dir_);
   ASSERT_EQ(t.status, 0) << t.output;
   for (const char* k : {"steady IS", "IS within 1 %", "I in [", "Fr = ", "closure terms", "density: Eq. 4-9", "newton"})
     EXPECT_NE(t.output.find(k), std::string::npos) << k << "\n" << t.output;
@@ -184,14 +162,14 @@ TEST_F(Cli, CheckValidatesContinuumAndDemCases) {
   // Every shipped case passes `segflow check`, DEM cases included (they have a [scene] table);
   // a bad DEM key exits 2 and names the key and the valid tables.
   for (const char* name : {"shear_cell", "tumbler", "tumbler_dem_match", "tumbler_dem", "shear_cell_dem", "impact"}) {
-    const auto r = run(std::string("check ") + name, dir_);
+    const auto r = run_segflow(std::string("check ") + name, dir_);
     EXPECT_EQ(r.status, 0) << name << ": " << r.output;
     EXPECT_NE(r.output.find("ok: "), std::string::npos) << name;
   }
-  EXPECT_NE(run("check tumbler_dem", dir_).output.find("DEM scene tumbler"), std::string::npos);
-  const auto bad = run("check tumbler_dem --set drum.rpm=3", dir_);
+  EXPECT_NE(run_segflow("check tumbler_dem", dir_).output.find("DEM scene tumbler"), std::string::npos);
+  const auto bad = run_segflow("check tumbler_dem --set drum.rpm=3", dir_);
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("'drum.rpm'"), std::string::npos) << bad.output;
   EXPECT_NE(bad.output.find("[tumbler]"), std::string::npos) << bad.output;
-  EXPECT_EQ(run("check tumbler_dem --model rheology", dir_).status, 2);
+  EXPECT_EQ(run_segflow("check tumbler_dem --model rheology", dir_).status, 2);
 }

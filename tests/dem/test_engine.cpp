@@ -1,6 +1,7 @@
 // Engine-level properties: conservation in an elastic frictionless gas, bit-for-bit
 // reproducibility across thread counts, checkpoint/restart identity, periodic images.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <omp.h>
 
 #include <cmath>
@@ -167,7 +168,7 @@ TEST(Restart, CheckpointAtNGivesIdenticalStateAt2N) {
   auto a = settling_bed();
   a->initialize();
   a->run(N);
-  const auto path = (std::filesystem::temp_directory_path() / "segflow_dem_restart_test.h5").string();
+  const auto path = (std::filesystem::temp_directory_path() / ("segflow_dem_restart_test_" + std::to_string(::getpid()) + ".h5")).string();
   write_checkpoint(*a, path);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   a->run(N);
@@ -194,7 +195,7 @@ TEST(Restart, CheckpointAtNGivesIdenticalStateAt2N) {
 TEST(Restart, MismatchedCheckpointIsRejected) {
   auto a = settling_bed();
   a->initialize();
-  const auto path = (std::filesystem::temp_directory_path() / "segflow_dem_restart_mismatch.h5").string();
+  const auto path = (std::filesystem::temp_directory_path() / ("segflow_dem_restart_mismatch_" + std::to_string(::getpid()) + ".h5")).string();
   write_checkpoint(*a, path);
   EngineConfig cfg;
   cfg.normal_law = "hertz";

@@ -22,19 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class FitIo : public ::testing::Test {
+class FitIo : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("segflow_fit_test_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const auto p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
   std::string expect_input_error(const std::string& path) {
     try {
       read_rheology_csv(path);
@@ -44,7 +33,6 @@ class FitIo : public ::testing::Test {
     ADD_FAILURE() << path << " was accepted";
     return "";
   }
-  fs::path dir_;
 };
 
 TEST_F(FitIo, CsvColumnsByHeaderMissingValuesAndComments) {

@@ -9,6 +9,7 @@ find_program(SEGFLOW_MPIRUN mpirun)
 if(SEGFLOW_LMP AND SEGFLOW_MPIRUN)
   add_executable(segflow_lammps_roundtrip test_lammps_roundtrip.cpp)
   target_link_libraries(segflow_lammps_roundtrip PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_include_directories(segflow_lammps_roundtrip PRIVATE ${PROJECT_SOURCE_DIR})  # tests/cli_run.hpp
   target_compile_definitions(segflow_lammps_roundtrip PRIVATE SEGFLOW_BINARY="$<TARGET_FILE:segflow>"
                              SEGFLOW_LMP="${SEGFLOW_LMP}" SEGFLOW_MPIRUN="${SEGFLOW_MPIRUN}")
   add_dependencies(segflow_lammps_roundtrip segflow)

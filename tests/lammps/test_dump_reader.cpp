@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "dem/lammps/dump_reader.hpp"
+#include "tests/cli_run.hpp"
 
 namespace fs = std::filesystem;
 using namespace segflow;
@@ -28,19 +29,8 @@ const char* kFrame1 =
     "3 4 0.004 0.5 0.6 0.7 0 0 0 0 0 0 0 0 0\n"
     "2 1 0.005 0.2 0.3 0.4 1 2 3 4 5 6 7 8 9\n";
 
-class DumpReader : public ::testing::Test {
+class DumpReader : public segflow::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("segflow_dump_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
   // The error message of reading `text`, which must start with "<file>:<line>:".
   std::string error_of(const std::string& text, long line) {
     const std::string p = write("bad.dump", text);
@@ -54,7 +44,6 @@ class DumpReader : public ::testing::Test {
     ADD_FAILURE() << "no error for:\n" << text;
     return "";
   }
-  fs::path dir_;
 };
 
 }  // namespace

@@ -11,36 +11,25 @@
 // 170 s of wall time (36 s CPU) for the shear cell that serial lmp runs in 9 s (3 s CPU); the
 // validation scripts (validation/lammps) run the long comparisons on 2 ranks.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/cli_run.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CmdResult {
-  int status = -1;
-  std::string output;
-};
-CmdResult run(const std::string& cmd) {
-  CmdResult r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using segflow::test::CliResult;
+using segflow::test::run_shell;
 // The --json object (printed with indent 2: only its closing brace starts a line), without the
 // warnings that stderr adds after it.
-nlohmann::json json_of(const CmdResult& r) {
+nlohmann::json json_of(const CliResult& r) {
   const std::size_t a = r.output.find('{'), b = r.output.find("\n}", a);
   return nlohmann::json::parse(r.output.substr(a, b == std::string::npos ? std::string::npos : b + 2 - a));
 }
@@ -64,14 +53,14 @@ TEST(LammpsRoundTrip, ShearCellMatchesSegflowsOwnRun) {
   const fs::path dir = fs::temp_directory_path() / ("segflow_lammps_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string seg = "'" SEGFLOW_BINARY "'";
-  const CmdResult own = run(seg + " dem --case shear_cell_dem" + kSets + " --threads 1 --quiet --json --out '" +
+  const CliResult own = run_shell(seg + " dem --case shear_cell_dem" + kSets + " --threads 1 --quiet --json --out '" +
                             (dir / "own.h5").string() + "'");
   ASSERT_EQ(own.status, 0) << own.output;
-  const CmdResult ex = run(seg + " dem export --format lammps shear_cell_dem '" + dir.string() + "'" + kSets);
+  const CliResult ex = run_shell(seg + " dem export --format lammps shear_cell_dem '" + dir.string() + "'" + kSets);
   ASSERT_EQ(ex.status, 0) << ex.output;
-  const CmdResult lmp = run("cd '" + dir.string() + "' && " SEGFLOW_LMP " -in in.segflow -log log.lammps -screen none");
+  const CliResult lmp = run_shell("cd '" + dir.string() + "' && " SEGFLOW_LMP " -in in.segflow -log log.lammps -screen none");
   ASSERT_EQ(lmp.status, 0) << lmp.output;
-  const CmdResult ms = run(seg + " dem measure --lammps-dump '" + (dir / "dump.segflow").string() +
+  const CliResult ms = run_shell(seg + " dem measure --lammps-dump '" + (dir / "dump.segflow").string() +
                            "' --case shear_cell_dem" + kSets + " --json --out '" + (dir / "lammps.h5").string() + "'");
   ASSERT_EQ(ms.status, 0) << ms.output;
   const auto a = json_of(own), b = json_of(ms);
@@ -88,14 +77,14 @@ TEST(LammpsRoundTrip, DrumMatchesSegflowsOwnRun) {
   const fs::path dir = fs::temp_directory_path() / ("segflow_lammps_drum_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string seg = "'" SEGFLOW_BINARY "'";
-  const CmdResult own = run(seg + " dem --case tumbler_dem" + kDrumSets + " --threads 1 --quiet --json --out '" +
+  const CliResult own = run_shell(seg + " dem --case tumbler_dem" + kDrumSets + " --threads 1 --quiet --json --out '" +
                             (dir / "own.h5").string() + "'");
   ASSERT_EQ(own.status, 0) << own.output;
-  const CmdResult ex = run(seg + " dem export --format lammps tumbler_dem '" + dir.string() + "'" + kDrumSets);
+  const CliResult ex = run_shell(seg + " dem export --format lammps tumbler_dem '" + dir.string() + "'" + kDrumSets);
   ASSERT_EQ(ex.status, 0) << ex.output;
-  const CmdResult lmp = run("cd '" + dir.string() + "' && " SEGFLOW_LMP " -in in.segflow -log log.lammps -screen none");
+  const CliResult lmp = run_shell("cd '" + dir.string() + "' && " SEGFLOW_LMP " -in in.segflow -log log.lammps -screen none");
   ASSERT_EQ(lmp.status, 0) << lmp.output;
-  const CmdResult ms = run(seg + " dem measure --lammps-dump '" + (dir / "dump.segflow").string() +
+  const CliResult ms = run_shell(seg + " dem measure --lammps-dump '" + (dir / "dump.segflow").string() +
                            "' --case tumbler_dem" + kDrumSets + " --json --out '" + (dir / "lammps.h5").string() + "'");
   ASSERT_EQ(ms.status, 0) << ms.output;
   const auto a = json_of(own), b = json_of(ms);
@@ -117,12 +106,12 @@ TEST(LammpsRoundTrip, DrumDeckRunsUnchangedOnTwoRanks) {
   const std::string seg = "'" SEGFLOW_BINARY "'";
   // 0.1 s of settling and a tenth of a revolution: 4 frames after the settled one.
   const std::string sets = kDrumSets + " --set tumbler.settle_time=0.1 --set tumbler.revolutions=0.1";
-  const CmdResult ex = run(seg + " dem export --format lammps tumbler_dem '" + dir.string() + "'" + sets);
+  const CliResult ex = run_shell(seg + " dem export --format lammps tumbler_dem '" + dir.string() + "'" + sets);
   ASSERT_EQ(ex.status, 0) << ex.output;
-  const CmdResult lmp = run("cd '" + dir.string() + "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " SEGFLOW_MPIRUN
+  const CliResult lmp = run_shell("cd '" + dir.string() + "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " SEGFLOW_MPIRUN
                             " -n 2 --oversubscribe " SEGFLOW_LMP " -in in.segflow -log log.lammps -screen none");
   ASSERT_EQ(lmp.status, 0) << lmp.output;
-  const CmdResult ms = run(seg + " dem measure --lammps-dump '" + (dir / "dump.segflow").string() +
+  const CliResult ms = run_shell(seg + " dem measure --lammps-dump '" + (dir / "dump.segflow").string() +
                            "' --case tumbler_dem" + sets + " --json --out '" + (dir / "lammps.h5").string() + "'");
   ASSERT_EQ(ms.status, 0) << ms.output;
   const auto b = json_of(ms);
@@ -142,7 +131,7 @@ TEST(LammpsRoundTrip, DumpOfAnotherCaseIsRejected) {
         "ITEM: ATOMS id type radius x y z vx vy vz fx fy fz\n1 1 0.0045 0.1 0.1 0.1 0 0 0 0 0 0\n"
         "2 1 0.0045 0.2 0.2 0.2 0 0 0 0 0 0\n", f);
   fclose(f);
-  const CmdResult ms = run(seg + " dem measure --lammps-dump '" + dump + "' --case shear_cell_dem --out '" +
+  const CliResult ms = run_shell(seg + " dem measure --lammps-dump '" + dump + "' --case shear_cell_dem --out '" +
                            (dir / "x.h5").string() + "'");
   EXPECT_EQ(ms.status, 2) << ms.output;
   EXPECT_NE(ms.output.find(dump + ":4: 2 atoms"), std::string::npos) << ms.output;

@@ -2,35 +2,22 @@
 // bit-identical numbers (only the per-point wall-clock column, a timing, differs), the PNG once,
 // and a point that fails on purpose is reported in its row without stalling the other rank.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "tests/cli_run.hpp"
 #include <vector>
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CmdResult {
-  int status = -1;
-  std::string output;
-};
-
-CmdResult run(const std::string& cmd) {
-  CmdResult r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using segflow::test::CliResult;
+using segflow::test::run_shell;
 
 // CSV records (quoted fields may hold commas and newlines).
 std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
@@ -75,14 +62,8 @@ void expect_same_table(const fs::path& serial, const fs::path& mpi) {
   }
 }
 
-class MpiSweep : public ::testing::Test {
+class MpiSweep : public segflow::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("segflow_mpi_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string serial(const std::string& args, const std::string& out) {
     return "cd '" + dir_.string() + "' && '" SEGFLOW_BINARY "' sweep " + args + " --jobs 1 --quiet --out " + out;
   }
@@ -91,7 +72,6 @@ class MpiSweep : public ::testing::Test {
     return "cd '" + dir_.string() + "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" SEGFLOW_MPIRUN
            "' -n " + std::to_string(ranks) + " --oversubscribe '" SEGFLOW_BINARY "' sweep " + args + " --quiet --out " + out;
   }
-  fs::path dir_;
 };
 
 // 12 shear-cell points (two lines of six along w_s) with costs that differ between points.
@@ -100,9 +80,9 @@ const std::string kGrid =
     "--vary closure.w_s=1e-5:1e-2:6:log";
 
 TEST_F(MpiSweep, TwoRanksWriteTheSerialCsvOnce) {
-  const CmdResult s = run(serial(kGrid, "serial.csv"));
+  const CliResult s = run_shell(serial(kGrid, "serial.csv"));
   ASSERT_EQ(s.status, 0) << s.output;
-  const CmdResult m = run(mpi(2, kGrid, "mpi.csv"));
+  const CliResult m = run_shell(mpi(2, kGrid, "mpi.csv"));
   ASSERT_EQ(m.status, 0) << m.output;
   expect_same_table(dir_ / "serial.csv", dir_ / "mpi.csv");
   EXPECT_TRUE(fs::exists(dir_ / "mpi.png"));
@@ -120,9 +100,9 @@ TEST_F(MpiSweep, AFailingPointIsReportedInItsRowAndStallsNothing) {
   const std::string grid =
       "--case shear_cell --model constant --set numerics.cells=40 --set numerics.steady_solver=time "
       "--vary numerics.max_steps=500000,10 --vary closure.w_s=1e-4,1e-3,1e-2";
-  const CmdResult s = run(serial(grid, "serial.csv"));
+  const CliResult s = run_shell(serial(grid, "serial.csv"));
   ASSERT_EQ(s.status, 3) << s.output;
-  const CmdResult m = run(mpi(2, grid, "mpi.csv"));
+  const CliResult m = run_shell(mpi(2, grid, "mpi.csv"));
   ASSERT_EQ(m.status, 3) << m.output;
   expect_same_table(dir_ / "serial.csv", dir_ / "mpi.csv");
   const auto rows = read_csv(dir_ / "mpi.csv");
@@ -134,9 +114,9 @@ TEST_F(MpiSweep, AFailingPointIsReportedInItsRowAndStallsNothing) {
   EXPECT_EQ(failed, 3);  // the three max_steps = 10 points
 }
 
-// A bad grid point is an input error: exit 2 from every rank, no CSV.
+// A bad grid point is an input error: exit 2 (rank 0 reports; the others end cleanly), no CSV.
 TEST_F(MpiSweep, BadPointIsAnInputErrorWithNoOutput) {
-  const CmdResult m = run(mpi(2, "--case shear_cell --vary flow.pressure=78,-1", "bad.csv"));
+  const CliResult m = run_shell(mpi(2, "--case shear_cell --vary flow.pressure=78,-1", "bad.csv"));
   EXPECT_EQ(m.status, 2) << m.output;
   EXPECT_NE(m.output.find("flow.pressure"), std::string::npos) << m.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad.csv"));

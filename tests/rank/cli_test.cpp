@@ -20,21 +20,10 @@ namespace fs = std::filesystem;
 
 using test::CliResult;
 
-class RankCli : public ::testing::Test {
+class RankCli : public test::TempDirTest {
  protected:
-  fs::path dir;
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("segflow_rank_" + std::to_string(::getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir / name) << text;
-    return (dir / name).string();
-  }
   std::string slurp(const std::string& name) {
-    std::ifstream f(dir / name, std::ios::binary);
+    std::ifstream f(dir_ / name, std::ios::binary);
     std::stringstream ss;
     ss << f.rdbuf();
     return ss.str();
@@ -51,7 +40,7 @@ const std::string kTable =
 TEST_F(RankCli, WritesRankingPointsJsonAndPngFromCsvAndDemReference) {
   const std::string csv = write("exp.csv", kTable);
   const std::string dem = std::string(SEGFLOW_SOURCE_DIR) + "/validation/tumbler_dem/dem_reference.json";
-  const std::string out = (dir / "r").string();
+  const std::string out = (dir_ / "r").string();
   const CliResult r = test::run_segflow("rank " + csv + " " + dem + " --out " + out + " --bootstrap 500");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("the DEM drum has no baffle"), std::string::npos) << r.output;
@@ -65,7 +54,7 @@ TEST_F(RankCli, WritesRankingPointsJsonAndPngFromCsvAndDemReference) {
             "rank,closure,n,r_s,abs_r_s,se_bootstrap,p_value,p_exact,p_first,r_s_printed_form,r_s_mid_layer,note");
   EXPECT_EQ(ranking.substr(ranking.find('\n') + 1, 2), "1,");
   // Points CSV reads back as input: 5 points, the DEM one converted from its case and summary.
-  const auto pts = read_rank_table((dir / "r_points.csv").string());
+  const auto pts = read_rank_table((dir_ / "r_points.csv").string());
   ASSERT_EQ(pts.size(), 5u);
   const RankPoint& p = pts[4];
   EXPECT_DOUBLE_EQ(p.drum_diameter, 2.0 * 14.0 * 0.003);  // tumbler.radius = 14 d
@@ -88,18 +77,18 @@ TEST_F(RankCli, ConvertsSweepCsvAndContinuumJsonOfTheSameCase) {
   // The runs and `rank` both use the default parameter set (dem-fit), so rank's mid-layer
   // f/f_crit must match the run's own; with `--parameter-set thesis` it comes out 0.26 of it.
   const std::string set = " --set numerics.cells_across=8";
-  const std::string sw = (dir / "sw.csv").string(), js = (dir / "j6.json").string();
+  const std::string sw = (dir_ / "sw.csv").string(), js = (dir_ / "j6.json").string();
   ASSERT_EQ(test::run_segflow("sweep --case tumbler --vary flow.rpm=6,12,18" + set +
                               " --jobs 1 --quiet --no-plots --out " + sw)
                 .status,
             0);
   const CliResult j = test::run_segflow("--case tumbler --set flow.rpm=6" + set + " --json --quiet --no-plots --out " +
-                                        (dir / "j6.h5").string() + " > " + js);
+                                        (dir_ / "j6.h5").string() + " > " + js);
   ASSERT_EQ(j.status, 0) << j.output;
   const CliResult r =
-      test::run_segflow("rank " + sw + " " + js + " --case tumbler" + set + " --out " + (dir / "r").string());
+      test::run_segflow("rank " + sw + " " + js + " --case tumbler" + set + " --out " + (dir_ / "r").string());
   ASSERT_EQ(r.status, 0) << r.output;
-  const auto pts = read_rank_table((dir / "r_points.csv").string());
+  const auto pts = read_rank_table((dir_ / "r_points.csv").string());
   ASSERT_EQ(pts.size(), 4u);
   const RankPoint &row6 = pts[0], &json6 = pts[3];
   for (const RankPoint* p : {&row6, &json6}) {
@@ -123,29 +112,29 @@ TEST_F(RankCli, BadInputExits2NamingFileLineAndWritesNothing) {
   std::string bad = kTable;
   bad.replace(bad.find("0.33,0.15,8"), 11, "0.33,0.15,-8");
   const std::string csv = write("bad.csv", bad);
-  const CliResult r = test::run_segflow("rank " + csv + " --out " + (dir / "r").string());
+  const CliResult r = test::run_segflow("rank " + csv + " --out " + (dir_ / "r").string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find(csv + ":3:13: 'rpm': value -8 is not allowed; expected 0 < rpm < 1e4"), std::string::npos)
       << r.output;
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);  // only bad.csv
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1);  // only bad.csv
   // A sweep CSV without its case; a JSON that is no segflow output; too few points.
   const std::string sweep = write("s.csv", "flow.rpm,Froude,Peclet,ok,IS_steady\n6,0.001,10,1,0.3\n");
-  EXPECT_EQ(test::run_segflow("rank " + sweep + " --out " + (dir / "r").string()).status, 2);
-  const CliResult j = test::run_segflow("rank " + write("x.json", "{\"a\": 1}") + " --out " + (dir / "r").string());
+  EXPECT_EQ(test::run_segflow("rank " + sweep + " --out " + (dir_ / "r").string()).status, 2);
+  const CliResult j = test::run_segflow("rank " + write("x.json", "{\"a\": 1}") + " --out " + (dir_ / "r").string());
   EXPECT_EQ(j.status, 2);
   EXPECT_NE(j.output.find("x.json: neither a `segflow --json` continuum summary"), std::string::npos) << j.output;
   const CliResult few = test::run_segflow("rank " + write("few.csv", kTable.substr(0, kTable.find("c,0.36"))) +
-                                          " --out " + (dir / "r").string());
+                                          " --out " + (dir_ / "r").string());
   EXPECT_EQ(few.status, 2);
   EXPECT_NE(few.output.find("2 measured point(s); a Spearman ranking needs at least 3"), std::string::npos)
       << few.output;
   const CliResult set =
-      test::run_segflow("rank " + write("ok.csv", kTable) + " --parameter-set nosuch --out " + (dir / "r").string());
+      test::run_segflow("rank " + write("ok.csv", kTable) + " --parameter-set nosuch --out " + (dir_ / "r").string());
   EXPECT_EQ(set.status, 2);
   EXPECT_NE(set.output.find("unknown parameter set 'nosuch'; allowed: dem-fit, thesis"), std::string::npos)
       << set.output;
-  EXPECT_FALSE(fs::exists(dir / "r.csv"));
-  EXPECT_FALSE(fs::exists(dir / "r.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "r.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "r.png"));
 }
 
 }  // namespace
