@@ -1,9 +1,10 @@
 // The DEM case layer: cases/impact.toml through the schema and the scene registry, as
 // `segflow dem --case impact` runs it, and bad input reported with position, key and range.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
-#include <chrono>
+#include <ctime>
 #include <filesystem>
 
 #include "dem/dem_case.hpp"
@@ -17,7 +18,8 @@ nlohmann::json run_case(const std::string& text_or_file, bool file, const std::v
   RawCase raw = file ? RawCase::from_file(text_or_file) : RawCase::from_string(text_or_file, "test.toml");
   raw.apply(o);
   const Case c = dem::load_dem_case(raw);
-  const auto out = (std::filesystem::temp_directory_path() / "segflow_dem_case_test.h5").string();
+  // One file per process: ctest -j and other clones run these tests at the same time.
+  const auto out = (std::filesystem::temp_directory_path() / ("segflow_dem_case_" + std::to_string(::getpid()) + ".h5")).string();
   Hdf5File h5(out);
   auto j = dem::SceneRegistry::instance().get(c.str("scene.kind")).run(c, {false, "", ""}, h5);
   h5.commit();
@@ -89,7 +91,7 @@ TEST(DemCase, DegenerateSizesAndUndersizedPeriodicBoxesAreRefusedAtValidation) {
 // Issue 17 item 3: a tiny shear_box.compress_speed used to run into a 10^7-step guard; it is
 // refused before the compression starts (exit 2 from the CLI), with the speed that would do.
 TEST(DemCase, ShearBoxCompressionTooSlowIsRefusedQuickly) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t t0 = std::clock();  // CPU time: wall time also grows with the machine's load
   try {
     run_case(std::string(SEGFLOW_SOURCE_CASES_DIR) + "/shear_box_bench_dem.toml", true,
              {parse_override("shear_box.compress_speed=1e-9"), parse_override("shear_box.n=6")});
@@ -97,5 +99,5 @@ TEST(DemCase, ShearBoxCompressionTooSlowIsRefusedQuickly) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("shear_box.compress_speed"), std::string::npos) << e.what();
   }
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  EXPECT_LT(static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC, 10.0);
 }

@@ -1,8 +1,6 @@
 // Issue 17.3: values inside their declared ranges that failed (std::bad_alloc at
 // numerics.cells_across = 1e5) or hung (`segflow check` past 60 s at geometry.diameter = 100).
 // Each must run or be refused at once, exit 2, with the reason.
-#include <chrono>
-
 #include "tests/cli_run.hpp"
 #include "core/resource_budget.hpp"
 
@@ -11,11 +9,11 @@ namespace {
 
 class Extremes : public test::TempDirTest {
  protected:
-  test::CliResult timed(const std::string& args, double max_s, const std::string& prefix = "") {
-    const auto t0 = std::chrono::steady_clock::now();
+  // "At once" in CPU time: a hang or a real run takes minutes of it, while wall time also grows
+  // with the machine's load (a flake under ctest -j2 beside other builds).
+  test::CliResult timed(const std::string& args, double max_cpu_s, const std::string& prefix = "") {
     auto r = test::run_segflow(args, dir_, prefix);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(s, max_s) << args;
+    EXPECT_LT(r.cpu_s, max_cpu_s) << args;
     return r;
   }
 };

@@ -59,15 +59,14 @@ TEST_F(Outputs, FullDiskDuringTheDemCheckpointExitsThreeAndLeavesNothing) {
 
 TEST_F(Outputs, OutNamingAnExistingDirectoryIsRefusedBeforeTheRun) {
   fs::create_directory(dir_ / "d");
-  const auto t0 = std::chrono::steady_clock::now();
-  // steady_solver = time with a long t_end would run for minutes if the check came after the run.
+  // steady_solver = time with a long t_end would run for minutes of CPU if the check came after
+  // the run (CPU time, not wall: the machine may be loaded).
   const auto r = test::run_segflow("--case tumbler --model rheology --quiet --out d --set numerics.steady_solver=time "
                                    "--set numerics.t_end=1e5",
                                    dir_);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("existing directory"), std::string::npos) << r.output;
-  EXPECT_LT(s, 20.0);
+  EXPECT_LT(r.cpu_s, 20.0);
   EXPECT_EQ(files(), Strings{"d"});
 }
 
@@ -97,8 +96,8 @@ TEST_F(Outputs, DemDestinationsAreCheckedBeforeTheRun) {
 // strain) or the compression starts.
 TEST_F(Outputs, DemSceneOutputKeysAreCheckedBeforeTheRun) {
   fs::create_directory(dir_ / "d");
-  const auto t0 = std::chrono::steady_clock::now();
   auto r = test::run_segflow("dem --case shear_cell_dem --quiet --out x.h5 --set shear.series_csv='\"d\"'", dir_);
+  double cpu_s = r.cpu_s;
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("shear.series_csv"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("existing directory"), std::string::npos) << r.output;
@@ -106,7 +105,8 @@ TEST_F(Outputs, DemSceneOutputKeysAreCheckedBeforeTheRun) {
                         dir_);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("shear_box.lammps_data"), std::string::npos) << r.output;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
+  cpu_s += r.cpu_s;
+  EXPECT_LT(cpu_s, 20.0);  // CPU time: the runs would take minutes of it
   EXPECT_EQ(files(), Strings{"d"});
 }
 
