@@ -7,6 +7,8 @@
 //                          common translation, so a shear flow with one wall at rest and one at U
 //                          rebuilds half as often (its displacements span [0, U t], not [-U t, U t]).
 // The list is rebuilt only when both exceed the skin, so this never rebuilds more than the first.
+// Analytic walls do not move, so a particle's gap to a wall changes by up to |d_i|: with walls
+// the second bound also needs every |d_i| <= skin (the walls' particle lists use the same reach).
 #pragma once
 #include <algorithm>
 #include <limits>
@@ -37,9 +39,10 @@ struct DisplacementBound {
     }
   }
   // True while every pair's separation has changed by at most `skin`.
-  bool within(double skin) const {
+  bool within(double skin, bool walls) const {
     if (!(lo.x <= hi.x)) return true;  // nothing moved or nothing added
     if (4.0 * max2 <= skin * skin) return true;
+    if (walls && max2 > skin * skin) return false;
     const Vec3 w = hi - lo;
     return dot(w, w) <= skin * skin;
   }

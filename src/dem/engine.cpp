@@ -257,9 +257,37 @@ void Engine::rebuild_neighbours() {
   std::swap(hist_, nh);
   pair_f_.assign(nl_.size(), Vec3{});
   pair_c_.assign(nl_.size(), Vec3{});
+  mark_wall_neighbours(skin_ + rupture_max_);
   x_build_ = x_;
   ++rebuilds_;
   timers_.neighbour += seconds_since(t0);
+}
+
+// A wall's gap follows a particle continuously only if the wall looks the same along every
+// periodic axis (a plane parallel to it, a cylinder along it): wrapping across the period does
+// not jump the gap. Other walls test every particle at every step.
+static bool gap_is_continuous(const Wall& w, const Domain& dom) {
+  for (int a = 0; a < 3; ++a) {
+    if (!dom.periodic[a]) continue;
+    if (w.kind == Wall::Kind::Plane && w.normal[a] != 0.0) return false;
+    if (w.kind == Wall::Kind::Cylinder)
+      for (int b = 0; b < 3; ++b)
+        if (b != a && w.normal[b] != 0.0) return false;
+  }
+  return true;
+}
+
+void Engine::mark_wall_neighbours(double reach) {
+  const std::size_t n = x_.size();
+  wall_near_.resize(walls_.size() * n);
+  for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
+    const bool listed = gap_is_continuous(walls_[wi], domain_);
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 nrm;
+      const std::size_t k = wi * n + i;
+      wall_near_[k] = !listed || wall_gap(walls_[wi], x_[i], r_[i], nrm) < reach || wall_hist_[k].flags != 0;
+    }
+  }
 }
 
 Vec3 Engine::displacement_since_build(std::size_t i) const {
@@ -326,7 +354,7 @@ bool Engine::integrate_first_half() {
   for (const auto& members : group_members_)
     for (int p : members) moved.add(displacement_since_build(static_cast<std::size_t>(p)));
   if (has_frozen_) moved.add(Vec3{});
-  return !moved.within(skin_);
+  return !moved.within(skin_, !walls_.empty());
 }
 
 // The closing half kick of free particles is done by the force pass (compute_forces); the

@@ -34,6 +34,20 @@ struct Wall {
   int material = 0;
 };
 
+// Surface separation of a sphere (centre x, radius r) from a wall, m; n = unit vector from the
+// sphere towards the wall.
+inline double wall_gap(const Wall& w, const Vec3& x, double r, Vec3& n) {
+  const Vec3 rel = x - w.point;
+  if (w.kind == Wall::Kind::Plane) {
+    n = -w.normal;
+    return dot(rel, w.normal) - r;
+  }
+  const Vec3 radial = rel - dot(rel, w.normal) * w.normal;
+  const double rho = norm(radial);
+  const Vec3 u = rho > 0.0 ? radial * (1.0 / rho) : Vec3{1, 0, 0};
+  n = w.inside ? u : -u;
+  return w.inside ? (w.radius - rho) - r : (rho - w.radius) - r;
+}
 enum class Motion : std::uint8_t {
   Free,        // integrated
   Frozen,      // fixed in space; feels forces (recorded) but never moves
@@ -257,6 +271,11 @@ class Engine {
   std::vector<Wall> walls_;
   std::vector<ContactHistory> wall_hist_;  // [wall * N + i]
   std::vector<Vec3> wall_force_;           // per particle per wall, [wall * N + i] (on the particle)
+  // 1 where the wall may touch the particle before the next rebuild: closer than the list reach
+  // at the build, or with contact history. The rebuild test keeps every displacement below the
+  // skin while there are walls, so an unmarked particle cannot reach its wall.
+  std::vector<std::uint8_t> wall_near_;    // [wall * N + i]
+  void mark_wall_neighbours(double reach);
 
   long pair_slot(int i, int j) const;  // index of pair (min, max) in nl_, -1 if not listed
   void choose_threads();               // threads_ from the policy (at most once a second)

@@ -121,8 +121,9 @@ class PairKernel final : public ForceKernel {
     auto finish = [&](std::size_t i, Vec3 F, const Vec3& c) {
       Vec3 T = e.r_[i] * c;
       for (int wi = 0; wi < nw; ++wi) {
-        Vec3 Fw, Tw;
-        wall_contact(e, static_cast<int>(i), wi, hist_dt, Fw, Tw);
+        Vec3 Fw, Tw;  // zero for a particle the wall cannot reach before the next rebuild
+        if (e.wall_near_[static_cast<std::size_t>(wi) * n + i])
+          wall_contact(e, static_cast<int>(i), wi, hist_dt, Fw, Tw);
         e.wall_force_[static_cast<std::size_t>(wi) * n + i] = Fw;
         F += Fw;
         T += Tw;
@@ -377,19 +378,8 @@ class PairKernel final : public ForceKernel {
     ContactHistory& h = e.wall_hist_[static_cast<std::size_t>(wi) * e.x_.size() + i];
     F = {};
     T = {};
-    Vec3 n;      // from the particle towards the wall
-    double gap;  // surface separation, m
-    const Vec3 rel = e.x_[i] - w.point;
-    if (w.kind == Wall::Kind::Plane) {
-      gap = dot(rel, w.normal) - e.r_[i];
-      n = -w.normal;
-    } else {
-      const Vec3 radial = rel - dot(rel, w.normal) * w.normal;
-      const double rho = norm(radial);
-      const Vec3 u = rho > 0.0 ? radial * (1.0 / rho) : Vec3{1, 0, 0};
-      gap = w.inside ? (w.radius - rho) - e.r_[i] : (rho - w.radius) - e.r_[i];
-      n = w.inside ? u : -u;
-    }
+    Vec3 n;                                          // from the particle towards the wall
+    const double gap = wall_gap(w, e.x_[i], e.r_[i], n);  // surface separation, m
     const bool bridged = e.bridge_ && (h.flags & ContactHistory::kBridge);
     if (gap >= 0.0 && !bridged) {
       if (h.flags) h = ContactHistory{};
