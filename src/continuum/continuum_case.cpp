@@ -38,13 +38,13 @@ Schema continuum_schema(const std::string& geometry, const std::string& closure,
   s.add(real_key("numerics.warmup", "s", 0.0, 0.0, 1e9,
                  "CVODE time before the Newton solve (0: the geometry's default, 2 relaxation times; tumbler: one revolution)"));
   s.add(bool_key("numerics.grid_sequencing", true,
-                 "Newton path: first solve a companion grid of half the resolution (its time integration gives t_steady), "
+                 "Newton path: first solve a companion grid of half the resolution (t_steady: see numerics.t_steady_grid), "
                  "then Newton on the case's grid from the companion's root; also gives the Richardson error estimate"));
   s.add(real_key("numerics.accuracy", "-", 0.0, 0.0, 0.5,
                  "relative accuracy of the steady IS that picks the grid: the grid doubles from the companion until the "
                  "Richardson estimate is below it (0: the case's grid)"));
   s.add(string_key("numerics.t_steady", std::string("integrate"), {"integrate", "none"},
-                   "Newton path: integrate (the time integration from the initial state, on the companion grid with grid "
+                   "Newton path: integrate (the time integration from the initial state, on numerics.t_steady_grid with grid "
                    "sequencing, gives t_steady, the time after which IS stays within 1 % of its steady value) or none (no "
                    "time integration: Newton from the initial state; t_steady is not reported; the default of a sweep)"));
   s.add(int_key("numerics.t_steady_grid", 0, 0, 100000,

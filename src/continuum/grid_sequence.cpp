@@ -1,6 +1,7 @@
 // Grid sequencing and the grid picked by accuracy (runner.hpp): a half-resolution companion
-// runs the ladder (its time integration gives t_steady), each finer grid starts Newton from the
-// coarser root, and two grids give a Richardson estimate of the discretisation error.
+// is solved first (by Newton alone when a coarser grid, ContinuumProblem::t_steady_resolution,
+// integrates for t_steady; else its ladder's time integration gives t_steady), each finer grid
+// starts Newton from the coarser root, and two grids give a Richardson estimate of the error.
 #include <chrono>
 #include <memory>
 #include <cmath>

@@ -40,13 +40,14 @@ constexpr long kGuessIters = 40;
 // by the KLU LU of the Jacobian refreshed every kKrylovSetupEvery iterations (as good as exact
 // Newton per iteration, one factorisation per solve; measured 0.170 -> 0.088 s CPU at 56 tubes,
 // 1.29 -> 0.57 s at 112, validation/tumbler/NOTES.md). Where it fails (high Peclet numbers: limiter
-// kinks) the direct rungs follow unchanged.
-constexpr long kKrylovSetupEvery = 10;
+// kinks) the direct rungs follow unchanged. 20, not 10: at 224 tubes the solve takes 11
+// iterations, and a second LU there is ~20 % of the run (KLU factor + refactor 47 % of it, session 7).
+constexpr long kKrylovSetupEvery = 20;
 
-// On the Newton path (no steady test), IS(t) is sampled at most this many times per warm-up length (the
-// tumbler: per revolution) instead of after every step: the box sampler is ~17 % of the
-// companion's integration, and t_steady needs a resolution of ~1 %, not every step.
-constexpr double kSamplesPerWarmup = 100.0;
+// On the Newton path (no steady test), IS(t) is sampled at most this many times per warm-up length
+// (the tumbler: per revolution, 0.1 s at 12 RPM) instead of after every step: the box sampler was
+// ~17 % of the t_steady integration, and t_steady is wanted to a few per cent (0.5 % of 20 s here).
+constexpr double kSamplesPerWarmup = 50.0;
 
 // First time after which IS(t) stays within kSettleFraction of IS_steady (over the recorded series);
 // negative if the last sample is still outside.

@@ -116,7 +116,7 @@ TEST(GridSequencing, TSteadyFromTheTenTubeGridMatchesTheCaseGridsOwnIntegration)
   // The default (dem-fit) drum: t_steady comes from the time integration of a 10-tube grid
   // (TumblerProblem::t_steady_resolution) while the steady IS comes from Newton on 14 and 28.
   // Against the case grid's own time integration (no sequencing: warm-up and settling on 28),
-  // t_steady is within the 5 % asked of it (measured 0.0-1.2 %, validation/tumbler/NOTES.md,
+  // t_steady is within the 5 % asked of it (measured 0.0 / 0.45 / 1.1 %, validation/tumbler/NOTES.md,
   // session 7); the steady IS is the same root either way.
   auto load = [](std::vector<std::string> sets) {
     std::vector<Override> o;
