@@ -40,9 +40,12 @@ constexpr long kGuessIters = 40;
 // by the KLU LU of the Jacobian refreshed every kKrylovSetupEvery iterations (as good as exact
 // Newton per iteration, one factorisation per solve; measured 0.170 -> 0.088 s CPU at 56 tubes,
 // 1.29 -> 0.57 s at 112, validation/tumbler/NOTES.md). Where it fails (high Peclet numbers: limiter
-// kinks) the direct rungs follow unchanged. 20, not 10: at 224 tubes the solve takes 11
-// iterations, and a second LU there is ~20 % of the run (KLU factor + refactor 47 % of it, session 7).
-constexpr long kKrylovSetupEvery = 20;
+// kinks) the direct rungs follow unchanged. Above kKrylovLarge unknowns every 20: at 224 tubes
+// (50 624) the solve takes 11 iterations and a second LU was ~20 % of the run; on the default grid
+// every 20 made Newton-Krylov fail more often at high Peclet numbers (density ratio 20: 0.21 ->
+// 0.36 s CPU), so small systems keep 10 (validation/tumbler/NOTES.md, session 7).
+constexpr long kKrylovSetupEvery = 10, kKrylovSetupEveryLarge = 20;
+constexpr std::size_t kKrylovLarge = 20000;
 
 // On the Newton path (no steady test), IS(t) is sampled at most this many times per warm-up length
 // (the tumbler: per revolution, 0.1 s at 12 RPM) instead of after every step: the box sampler was
@@ -433,7 +436,7 @@ bool newton_from_guess(ContinuumProblem& p, const NumericsOptions& opt, std::vec
   long iters = 0;
   auto attempt = [&](long setup_every, long max_iters = kGuessIters, bool krylov = false) {
     so.krylov = krylov;
-    so.setup_every = krylov ? kKrylovSetupEvery : setup_every;
+    so.setup_every = !krylov ? setup_every : c.size() >= kKrylovLarge ? kKrylovSetupEveryLarge : kKrylovSetupEvery;
     so.max_iters = max_iters;
     stats = checked_newton(p, *steady, stencil, c, so);
     iters += stats.iters;
