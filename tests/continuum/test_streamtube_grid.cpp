@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "continuum/streamtube_grid.hpp"
+#include "tests/streamtube_checks.hpp"
 
 using namespace segflow;
 
@@ -30,16 +31,8 @@ TEST(StreamtubeGrid, CellAreasTileTheHalfEllipse) {
 
 TEST(StreamtubeGrid, DiscreteFlowIsDivergenceFreeInEveryCell) {
   // Cell (i, 0) takes the bottom flux Vb_i; every cell passes on what enters it along its tube.
-  const auto g = grid(0.35, 48, 12);
-  const double scale = g.omega() * g.section().L;
-  const auto& U = g.face_flux();
-  for (std::size_t i = 0; i < g.cells_along(); ++i)
-    for (std::size_t j = 0; j < g.cells_per_column()[i]; ++j) {
-      const std::size_t n = g.cell(i, j), lf = g.left_face()[n], rf = g.right_face()[n];
-      const double out = (rf == StreamtubeGrid::kNone ? 0.0 : U[rf]) - (lf == StreamtubeGrid::kNone ? 0.0 : U[lf]) -
-                         (j == 0 ? g.bottom_flux()[i] : 0.0);
-      ASSERT_NEAR(out, 0.0, 1e-15 * scale) << "cell (" << i << ", " << j << ")";
-    }
+  const auto d = test::worst_divergence(grid(0.35, 48, 12));
+  EXPECT_LE(d.worst, 1e-15) << "cell (" << d.i << ", " << d.j << ")";
 }
 
 TEST(StreamtubeGrid, BedBandsAreMirrorSymmetricAndCarryTheWholeLayerFlux) {

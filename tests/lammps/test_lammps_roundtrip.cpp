@@ -49,9 +49,11 @@ const std::string kDrumSets =
 
 }  // namespace
 
-TEST(LammpsRoundTrip, ShearCellMatchesSegflowsOwnRun) {
-  const fs::path dir = fs::temp_directory_path() / ("segflow_lammps_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+// A fresh directory per test, removed even when the test fails (was left in /tmp).
+class LammpsRoundTrip : public segflow::test::TempDirTest {};
+
+TEST_F(LammpsRoundTrip, ShearCellMatchesSegflowsOwnRun) {
+  const fs::path& dir = dir_;
   const std::string seg = "'" SEGFLOW_BINARY "'";
   const CliResult own = run_shell(seg + " dem --case shear_cell_dem" + kSets + " --threads 1 --quiet --json --out '" +
                             (dir / "own.h5").string() + "'");
@@ -70,12 +72,10 @@ TEST(LammpsRoundTrip, ShearCellMatchesSegflowsOwnRun) {
     const double tol = std::max(0.03 * std::abs(x), 2.0 * std::hypot(sx, sy));
     EXPECT_NEAR(y, x, tol) << k << ": segflow " << x << " +- " << sx << ", LAMMPS " << y << " +- " << sy;
   }
-  fs::remove_all(dir);
 }
 
-TEST(LammpsRoundTrip, DrumMatchesSegflowsOwnRun) {
-  const fs::path dir = fs::temp_directory_path() / ("segflow_lammps_drum_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+TEST_F(LammpsRoundTrip, DrumMatchesSegflowsOwnRun) {
+  const fs::path& dir = dir_;
   const std::string seg = "'" SEGFLOW_BINARY "'";
   const CliResult own = run_shell(seg + " dem --case tumbler_dem" + kDrumSets + " --threads 1 --quiet --json --out '" +
                             (dir / "own.h5").string() + "'");
@@ -97,12 +97,10 @@ TEST(LammpsRoundTrip, DrumMatchesSegflowsOwnRun) {
     const double tol = std::max(rel * std::abs(x), 2.0 * std::hypot(sx, sy));
     EXPECT_NEAR(y, x, tol) << k << ": segflow " << x << " +- " << sx << ", LAMMPS " << y << " +- " << sy;
   }
-  fs::remove_all(dir);
 }
 
-TEST(LammpsRoundTrip, DrumDeckRunsUnchangedOnTwoRanks) {
-  const fs::path dir = fs::temp_directory_path() / ("segflow_lammps_mpi_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+TEST_F(LammpsRoundTrip, DrumDeckRunsUnchangedOnTwoRanks) {
+  const fs::path& dir = dir_;
   const std::string seg = "'" SEGFLOW_BINARY "'";
   // 0.1 s of settling and a tenth of a revolution: 4 frames after the settled one.
   const std::string sets = kDrumSets + " --set tumbler.settle_time=0.1 --set tumbler.revolutions=0.1";
@@ -117,12 +115,10 @@ TEST(LammpsRoundTrip, DrumDeckRunsUnchangedOnTwoRanks) {
   const auto b = json_of(ms);
   EXPECT_EQ(b["replayed_states"].get<long>(), 5);
   EXPECT_NEAR(b["revolutions"].get<double>(), 0.1, 1e-9);
-  fs::remove_all(dir);
 }
 
-TEST(LammpsRoundTrip, DumpOfAnotherCaseIsRejected) {
-  const fs::path dir = fs::temp_directory_path() / ("segflow_lammps_other_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+TEST_F(LammpsRoundTrip, DumpOfAnotherCaseIsRejected) {
+  const fs::path& dir = dir_;
   const std::string seg = "'" SEGFLOW_BINARY "'";
   // A dump with the right format but two atoms: not this case's scene; no output is written.
   const std::string dump = (dir / "other.dump").string();
@@ -136,5 +132,4 @@ TEST(LammpsRoundTrip, DumpOfAnotherCaseIsRejected) {
   EXPECT_EQ(ms.status, 2) << ms.output;
   EXPECT_NE(ms.output.find(dump + ":4: 2 atoms"), std::string::npos) << ms.output;
   EXPECT_FALSE(fs::exists(dir / "x.h5"));
-  fs::remove_all(dir);
 }

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "continuum/streamtube_grid.hpp"
+#include "tests/streamtube_checks.hpp"
 
 using namespace segflow;
 
@@ -51,15 +52,8 @@ TEST(LayerExchange, MassConsistentLayerTilesTheHalfEllipseAndIsDivergenceFree) {
     const double exact = M_PI * g.delta0() * g.section().L / 2.0;
     // Gauss-Legendre on the smoothed sqrt end points: 1e-9 relative measured (1e-6 asserted).
     EXPECT_NEAR(area, exact, 1e-6 * exact) << "fill " << fill;
-    const double scale = g.omega() * g.section().L;
-    const auto& U = g.face_flux();
-    for (std::size_t i = 0; i < g.cells_along(); ++i)
-      for (std::size_t j = 0; j < g.cells_per_column()[i]; ++j) {
-        const std::size_t n = g.cell(i, j), lf = g.left_face()[n], rf = g.right_face()[n];
-        const double out = (rf == StreamtubeGrid::kNone ? 0.0 : U[rf]) - (lf == StreamtubeGrid::kNone ? 0.0 : U[lf]) -
-                           (j == 0 ? g.bottom_flux()[i] : 0.0);
-        ASSERT_NEAR(out, 0.0, 1e-15 * scale) << "fill " << fill << " cell (" << i << ", " << j << ")";
-      }
+    const auto d = test::worst_divergence(g);
+    EXPECT_LE(d.worst, 1e-15) << "fill " << fill << " cell (" << d.i << ", " << d.j << ")";
   }
 }
 
