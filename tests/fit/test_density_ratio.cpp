@@ -16,17 +16,17 @@
 
 namespace {
 
-struct Run {
+struct DensityRun {
   double ln_rho, ln_v, weight;
 };
 
-std::vector<Run> stored_runs_at_U12() {
+std::vector<DensityRun> stored_runs_at_U12() {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(SEGFLOW_SOURCE_DIR) / "validation/fit/density_ratio";
   std::vector<fs::path> files = {fs::path(SEGFLOW_SOURCE_DIR) / "validation/fit/dem/U1.2.json"};
   for (const auto& e : fs::directory_iterator(dir))
     if (std::regex_match(e.path().filename().string(), std::regex(R"(rho\d+_U1\.2_s\d+\.json)"))) files.push_back(e.path());
-  std::vector<Run> out;
+  std::vector<DensityRun> out;
   for (const auto& f : files) {
     const nlohmann::json j = nlohmann::json::parse(std::ifstream(f));
     if (j["segregation_velocity"].is_null() || j["segregation_velocity_se"].is_null()) continue;
@@ -38,7 +38,7 @@ std::vector<Run> stored_runs_at_U12() {
 }
 
 TEST(DensityRatio, ShippedExponentIsWithinTwoSEOfTheStoredDemRuns) {
-  const std::vector<Run> runs = stored_runs_at_U12();
+  const std::vector<DensityRun> runs = stored_runs_at_U12();
   ASSERT_GE(runs.size(), 20u) << "validation/fit/density_ratio: fewer runs than stored (run_density_ratio.sh)";
   double W = 0, X = 0, Y = 0;
   for (const auto& r : runs) W += r.weight, X += r.weight * r.ln_rho, Y += r.weight * r.ln_v;
