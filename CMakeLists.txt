@@ -135,6 +135,10 @@ foreach(entry IN LISTS SEGFLOW_LAYERS)
   endif()
 endforeach()
 
+# The DEM force pass calls sqrt per contact: without errno the call is one instruction, with no
+# branch to the library for negative arguments (none occur). The results are the same bits.
+target_compile_options(segflow_dem PRIVATE -fno-math-errno)
+
 add_subdirectory(models)        # the shipped parameter sets, compiled into segflow_models
 add_subdirectory(src/parallel)  # MPI for segflow_parallel, when OpenMPI is installed
 
