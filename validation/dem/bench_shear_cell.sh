@@ -8,6 +8,7 @@
 #   mode = speed  : A B A B timing (3 x each code) at the first wall speed (default 8.8 m/s, I ~ 0.5)
 #   mode = parity : one run of each code per wall speed (default 0.88 3.5 8.8 m/s: I ~ 0.05, 0.2, 0.5),
 #                   the table mu_eff / phi / z / I with standard errors
+# LMP_SKIN=metres overrides LAMMPS' skin in speed mode (to give LAMMPS its own best skin).
 # Speed is whole-process CPU time (user + sys) for the same run (same atoms, same steps) in both;
 # in speed mode LAMMPS writes no dump (segflow still samples its probes in-process).
 set -euo pipefail
@@ -39,7 +40,7 @@ run_pair() {  # $1 = wall speed, $2 = tag; leaves $work/$2.{seg,lmp}.{json,cpu}
   # LAMMPS gets the skin segflow's adaptive skin ended with (a thicker skin helps LAMMPS too).
   if [ "$mode" = speed ]; then
     sed -i '/^dump/d' "$work/$t.d/in.segflow"
-    sed -i "s/^neighbor .* bin/neighbor $(skin_of "$work/$t.seg.json") bin/" "$work/$t.d/in.segflow"
+    sed -i "s/^neighbor .* bin/neighbor ${LMP_SKIN:-$(skin_of "$work/$t.seg.json")} bin/" "$work/$t.d/in.segflow"
   fi
   (cd "$work/$t.d" && OMP_NUM_THREADS=1 /usr/bin/time -f "%U %S" -o "$work/$t.lmp.cpu" \
     lmp -in in.segflow -log log.lammps -screen none)
@@ -57,7 +58,7 @@ if [ "$mode" = speed ]; then
     n=$(jget "$work/r$r.seg.json" particles); s=$(jget "$work/r$r.seg.json" steps)
     cs=$(cpu_of "$work/r$r.seg.cpu"); cl=$(cpu_of "$work/r$r.lmp.cpu")
     sk=$(skin_of "$work/r$r.seg.json")
-    python3 -c "n,s,cs,cl=$n,$s,$cs,$cl; print(f'run $r: {n} atoms x {s} steps, skin $sk m; segflow {cs:.2f} s CPU = {n*s/cs:.3e} /CPU-s, LAMMPS {cl:.2f} s = {n*s/cl:.3e} /CPU-s, ratio {cl/cs:.2f}')"
+    python3 -c "n,s,cs,cl=$n,$s,$cs,$cl; print(f'run $r: {n} atoms x {s} steps, skin $sk m (LAMMPS ${LMP_SKIN:-same}); segflow {cs:.2f} s CPU = {n*s/cs:.3e} /CPU-s, LAMMPS {cl:.2f} s = {n*s/cl:.3e} /CPU-s, ratio {cl/cs:.2f}')"
   done
 else
   printf "%-6s %-9s %-22s %-22s %-8s %s\n" U quantity segflow LAMMPS "diff %" "diff/SE"
