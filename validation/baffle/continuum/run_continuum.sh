@@ -30,15 +30,7 @@ if [ -n "${RUNS:-}" ]; then read -r -a names <<< "$RUNS"; runs=(); for r in "${n
 for f in "${runs[@]}"; do
   run=$(basename "$f" .json)
   # The DEM run's conditions and materials (species 1 = [material]/[particle], species 2 = [species2]).
-  read -r rpm fill theta gdot rho1 rho2 d1 d2 < <(python3 - "$f" <<'PY'
-import json, sys, tomllib
-j = json.load(open(sys.argv[1]))
-t = tomllib.loads(j["case_resolved_toml"])
-d1 = t["particle"]["d"]
-print(t["tumbler"]["rpm"], j["fill"], j["dynamic_angle"], j["layer_shear_rate"], t["material"]["rho"],
-      t["species2"]["rho"], d1, d1 * t["species2"]["d_ratio"])
-PY
-)
+  read -r rpm fill theta gdot rho1 rho2 d1 d2 < <(python3 "$here/dem_conditions.py" "$f")
   mix=(--set species1.rho="$rho1" --set species2.rho="$rho2" --set species1.d="$d1" --set species2.d="$d2")
   /usr/bin/time -f "$run$suffix: wall %e s, cpu %U s" nice -n 10 "$seg" --case "$case_arg" --quiet --json --no-plots \
     --set flow.rpm="$rpm" --set geometry.fill="$fill" --set flow.dynamic_angle="$theta" --set flow.shear_rate="$gdot" \

@@ -16,15 +16,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 echo "uptime: $(uptime)"
 for run in "${runs[@]}"; do
-  read -r rpm fill theta gdot rho1 rho2 d1 d2 < <(python3 - "$dem/$run.json" <<'PY'
-import json, sys, tomllib
-j = json.load(open(sys.argv[1]))
-t = tomllib.loads(j["case_resolved_toml"])
-d1 = t["particle"]["d"]
-print(t["tumbler"]["rpm"], j["fill"], j["dynamic_angle"], j["layer_shear_rate"], t["material"]["rho"],
-      t["species2"]["rho"], d1, d1 * t["species2"]["d_ratio"])
-PY
-)
+  read -r rpm fill theta gdot rho1 rho2 d1 d2 < <(python3 "$here/dem_conditions.py" "$dem/$run.json")
   for A in "${avals[@]}"; do
     out="$here/size_trend/${run}_A$A.json"
     [ -s "$out" ] && continue
