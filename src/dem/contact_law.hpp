@@ -87,7 +87,14 @@ struct IncrementalSpring {
   // Returns the tangential force on particle i (N) and advances the stored spring force
   // (already rotated into the current contact plane) over the step dt at tangential velocity vt.
   Vec3 update(const PairMaterial& m, const NormalForce& nf, const Vec3& vt, double dt, Vec3& spring) const {
+    advance(m, nf, vt, dt, spring);
+    return coulomb_cap(m, nf, vt, spring);
+  }
+  // The two halves of update(), so that a pair loop can run them in separate passes.
+  void advance(const PairMaterial& m, const NormalForce& nf, const Vec3& vt, double dt, Vec3& spring) const {
     spring -= (k_factor * m.G_star * nf.a) * (vt * dt);
+  }
+  static Vec3 coulomb_cap(const PairMaterial& m, const NormalForce& nf, const Vec3& vt, Vec3& spring) {
     const double cap = m.mu * std::abs(nf.fn);  // damping can make F_n slightly attractive
     if (nf.eta_t == 0.0) {
       const double f2 = dot(spring, spring);

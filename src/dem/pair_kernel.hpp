@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <type_traits>
 
 #include "dem/contact_law.hpp"
 #include "dem/engine.hpp"
@@ -297,6 +299,10 @@ class PairKernel final : public ForceKernel {
         alp[q] = rsum[q] - dist;
         reff[q] = ri * rj / rsum[q];
       }
+      if constexpr (std::is_same_v<TL, IncrementalSpring>) {
+        split_forces<kSerial>(v, e, idx, m, dx, dy, dz, alp, reff, hist_dt, acc_f, acc_c);
+        continue;
+      }
       for (std::size_t q = 0; q < m; ++q) {
         const std::uint32_t k = idx[q];
         const std::uint32_t i = v.pi[k], j = v.pj[k];
@@ -310,18 +316,89 @@ class PairKernel final : public ForceKernel {
         Vec3 F, Ft;
         dry_contact(pm, false, {reff[q], alp[q], vn, e.reduced_mass(i, j)}, n, vt, hist_dt, v.ft[k],
                     v.nh[k], flags, F, Ft);
-        const Vec3 c = cross(n, Ft);
-        v.pf[k] = F;
-        v.flags[k] = flags;
-        if constexpr (kSerial) {
-          acc_f[i] += F;
-          acc_c[i] += c;
-          acc_f[j] -= F;
-          acc_c[j] += c;
-        } else {
-          v.pc[k] = c;
-        }
+        store_pair<kSerial>(v, k, n, F, Ft, flags, acc_f, acc_c);
       }
+    }
+  }
+
+  template <bool kSerial>
+  static void store_pair(const kernel_detail::View& v, std::uint32_t k, const Vec3& n, const Vec3& F,
+                         const Vec3& Ft, std::uint8_t flags, Vec3* acc_f, Vec3* acc_c) {
+    const Vec3 c = cross(n, Ft);
+    v.pf[k] = F;
+    v.flags[k] = flags;
+    if constexpr (kSerial) {
+      const std::uint32_t i = v.pi[k], j = v.pj[k];
+      acc_f[i] += F;
+      acc_c[i] += c;
+      acc_f[j] -= F;
+      acc_c[j] += c;
+    } else {
+      v.pc[k] = c;
+    }
+  }
+
+  // The forces of the m touching pairs of a block (pass 3 of dry_block) for the incremental-spring
+  // tangential law, in two passes: (3a) kinematics, normal force and the spring rotated and
+  // advanced; (3b) the Coulomb cap and the stores. The cap's sqrt and division then overlap
+  // across pairs instead of extending one long chain per pair. The arithmetic is that of
+  // dry_contact(), in the same order, so the bits are the same.
+  template <bool kSerial>
+  void split_forces(const kernel_detail::View& v, const Engine& e, const std::uint32_t* idx,
+                    std::size_t m, const double* nx, const double* ny, const double* nz,
+                    const double* alp, const double* reff, double hist_dt, Vec3* acc_f,
+                    Vec3* acc_c) const {
+    double sx[kBlock], sy[kBlock], sz[kBlock], fn[kBlock], eta[kBlock];
+    double tx[kBlock], ty[kBlock], tz[kBlock];
+    const PairMaterial* pms[kBlock];
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::uint32_t k = idx[q];
+      const std::uint32_t i = v.pi[k], j = v.pj[k];
+      const double ri = v.r[i], rj = v.r[j];
+      const Vec3 n{nx[q], ny[q], nz[q]};
+      const PairMaterial& pm = v.pair_mat[v.mat[i] * v.nmat + v.mat[j]];
+      const Vec3 vrel = v.v[i] - v.v[j] + cross(ri * v.w[i] + rj * v.w[j], n);
+      const double vn = dot(vrel, n);
+      const Vec3 vt = vrel - vn * n;
+      pms[q] = &pm;
+      tx[q] = vt.x;
+      ty[q] = vt.y;
+      tz[q] = vt.z;
+      if (!(alp[q] > 0.0)) {  // listed as touching, but the overlap rounds to zero
+        eta[q] = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
+      const NormalForce nf = normal_.force(pm, {reff[q], alp[q], vn, e.reduced_mass(i, j)}, v.nh[k]);
+      Vec3 spring = v.ft[k];
+      kernel_detail::rotate_into_plane(spring, n);
+      tangential_.advance(pm, nf, vt, hist_dt, spring);
+      sx[q] = spring.x;
+      sy[q] = spring.y;
+      sz[q] = spring.z;
+      fn[q] = nf.fn;
+      eta[q] = nf.eta_t;
+    }
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::uint32_t k = idx[q];
+      const Vec3 n{nx[q], ny[q], nz[q]};
+      std::uint8_t flags = v.flags[k];
+      Vec3 F, Ft;
+      if (eta[q] == eta[q]) {
+        flags |= ContactHistory::kTouching;
+        NormalForce nf;
+        nf.fn = fn[q];
+        nf.eta_t = eta[q];
+        Vec3 spring{sx[q], sy[q], sz[q]};
+        const Vec3 ft = IncrementalSpring::coulomb_cap(*pms[q], nf, {tx[q], ty[q], tz[q]}, spring);
+        v.ft[k] = spring;
+        F = ft - nf.fn * n;
+        Ft = ft;
+      } else if (flags & ContactHistory::kTouching) {  // as dry_contact() at zero overlap
+        v.ft[k] = {};
+        v.nh[k] = {};
+        flags &= ~ContactHistory::kTouching;
+      }
+      store_pair<kSerial>(v, k, n, F, Ft, flags, acc_f, acc_c);
     }
   }
 
