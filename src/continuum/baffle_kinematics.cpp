@@ -46,19 +46,24 @@ BaffleKinematics::BaffleKinematics(const StreamtubeGrid& grid, const BaffleSpec&
 
 double BaffleKinematics::period() const { return 2.0 * M_PI / spec_.omega; }
 
-double BaffleKinematics::angle(double t) const {
-  const double b = std::fmod(spec_.angle0 + spec_.omega * t, 2.0 * M_PI);
+double baffle_angle(const BaffleSpec& s, double t) {
+  const double b = std::fmod(s.angle0 + s.omega * t, 2.0 * M_PI);
   return b < 0.0 ? b + 2.0 * M_PI : b;
 }
 
+PlatePoint baffle_point(const DrumSection& sec, const BaffleSpec& s, double beta, double r) {
+  const double phi = 1.5 * M_PI + s.theta - beta;
+  return {r * std::cos(phi), sec.h + r * std::sin(phi)};
+}
+
+double BaffleKinematics::angle(double t) const { return baffle_angle(spec_, t); }
+
 BaffleKinematics::Point BaffleKinematics::root(double beta) const {
-  const double phi = 1.5 * M_PI + spec_.theta - beta, R = g_.section().R;
-  return {R * std::cos(phi), g_.section().h + R * std::sin(phi)};
+  return baffle_point(g_.section(), spec_, beta, g_.section().R);
 }
 
 BaffleKinematics::Point BaffleKinematics::tip(double beta) const {
-  const double phi = 1.5 * M_PI + spec_.theta - beta, r = g_.section().R - spec_.length;
-  return {r * std::cos(phi), g_.section().h + r * std::sin(phi)};
+  return baffle_point(g_.section(), spec_, beta, g_.section().R - spec_.length);
 }
 
 double BaffleKinematics::plate_y(double beta, double x) const {

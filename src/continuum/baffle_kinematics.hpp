@@ -32,6 +32,14 @@ struct BaffleSpec {
   double omega = 0.0;   // rad/s
 };
 
+// The plate's geometry, shared by the quasi-steady kinematics below and the layer-storage model
+// (baffle_layer_storage.hpp): beta(t) in [0, 2 pi), and the plate's point at radius r (surface frame).
+struct PlatePoint {
+  double x = 0.0, y = 0.0;
+};
+double baffle_angle(const BaffleSpec& s, double t);
+PlatePoint baffle_point(const DrumSection& sec, const BaffleSpec& s, double beta, double r);
+
 // Where the plate lies inside the layer region y in (-delta(x), 0), sampled from root to tip the
 // way the DEM scene measures its cut (tumbler_phase.cpp): the x range (m) and the share of the
 // local layer depth the inside points span (0: not inside). `full`: the plate crosses the layer
@@ -43,9 +51,7 @@ struct BaffleCut {
 
 class BaffleKinematics final : public LayerFlowModel {
  public:
-  struct Point {
-    double x = 0.0, y = 0.0;
-  };
+  using Point = PlatePoint;
   // Throws std::invalid_argument for a length outside (0, R] or omega <= 0.
   BaffleKinematics(const StreamtubeGrid& grid, const BaffleSpec& spec);
 

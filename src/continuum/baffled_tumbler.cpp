@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "continuum/baffle_layer_storage.hpp"
+#include "continuum/regime_checks.hpp"
 #include "core/case.hpp"
 
 namespace segflow {
@@ -25,6 +27,14 @@ void declare_baffle_keys(Schema& s) {
                  "periodic state: max |c(t + T) - c(t)| over one revolution T below this (layer cells and bed bands)"));
   s.add(int_key("numerics.max_periods", 200, 1, 100000, "give up the periodic search after this many revolutions"));
   s.add(int_key("output.phase_bins", 12, 1, 3600, "bins of the baffle angle for the phase-resolved IS (the DEM's tumbler.phase_bins)"));
+  s.add(bool_key("output.layer_storage", false,
+                 "also solve the time-varying layer-storage model (the baffle as weir / gate / wall; validation/baffle/STORAGE.md) "
+                 "to its periodic state and report its phase-binned depth, flux and surface under regime.layer_storage "
+                 "(kinematics only: the segregation runs on the quasi-steady layer)"));
+  s.add(real_key("geometry.baffle_thickness", "m", 0.0, 0.0, 0.1,
+                 "the plate's thickness, for the layer-storage model only (it obstructs its line +- half of it; the DEM's "
+                 "baffle is a row of particles of the particle diameter)"));
+  s.add(int_key("numerics.layer_storage_cells", 48, 8, 4000, "cells along the chord of the layer-storage model"));
 }
 
 BaffleSettings read_baffle_settings(const Case& c, const TumblerSettings& t) {
@@ -36,6 +46,12 @@ BaffleSettings read_baffle_settings(const Case& c, const TumblerSettings& t) {
   b.periodic_tol = c.real("numerics.periodic_tol");
   b.max_periods = c.integer("numerics.max_periods");
   b.phase_bins = c.integer("output.phase_bins");
+  b.layer_storage = c.boolean("output.layer_storage");
+  b.storage_cells = c.integer("numerics.layer_storage_cells");
+  b.plate_thickness = c.real("geometry.baffle_thickness");
+  if (b.layer_storage && !(t.theta > t.theta_s))
+    c.fail("flow.static_angle", "output.layer_storage: the layer's slope law (Eq. 3-3) needs flow.static_angle below flow.dynamic_angle (" +
+                                    fmt_sig(t.theta / kDeg) + " deg)");
   return b;
 }
 
@@ -79,7 +95,26 @@ nlohmann::json BaffledTumblerProblem::regime() const {
   j["baffle_in_layer_fraction_of_period"] = static_cast<double>(inside) / kRegimeAngles;
   j["baffle_full_cut_fraction_of_period"] = static_cast<double>(full) / kRegimeAngles;
   j["baffle_max_depth_fraction"] = deepest;
+  if (baffle_.layer_storage) j["layer_storage"] = layer_storage();
   return j;
+}
+
+nlohmann::json BaffledTumblerProblem::layer_storage() const {
+  std::call_once(storage_once_, [&] {
+    LayerStorageSpec s;
+    s.sec = settings().sec;
+    s.theta = settings().theta;
+    s.theta_s = settings().theta_s;
+    s.omega = settings().omega;
+    s.shear_rate = settings().shear_rate;
+    s.baffle = baffle_.spec;
+    s.cells = static_cast<int>(baffle_.storage_cells);
+    s.plate_thickness = baffle_.plate_thickness;
+    LayerStorageOptions o;
+    o.bins = baffle_.phase_bins;
+    storage_ = layer_storage_json(LayerStorageModel(s).run_periodic(o));
+  });
+  return storage_;
 }
 
 namespace {

@@ -6,9 +6,11 @@
 // baffle_periodic.hpp integrates it to its periodic state (no Newton steady solve).
 //
 // Case keys: the tumbler's, plus geometry.baffle_length, geometry.baffle_angle,
-// numerics.periodic_tol, numerics.max_periods and output.phase_bins.
+// numerics.periodic_tol, numerics.max_periods, output.phase_bins, output.layer_storage and
+// numerics.layer_storage_cells.
 #pragma once
 #include <memory>
+#include <mutex>
 
 #include "continuum/baffle_kinematics.hpp"
 #include "continuum/tumbler.hpp"
@@ -20,6 +22,9 @@ struct BaffleSettings {
   double periodic_tol = 1e-4;  // max |c(t + T) - c(t)| of a periodic state
   long max_periods = 200;
   long phase_bins = 12;
+  bool layer_storage = false;  // also solve the layer-storage model (baffle_layer_storage.hpp) and report it
+  long storage_cells = 48;
+  double plate_thickness = 0.0;  // m, geometry.baffle_thickness (the storage model's plate)
 };
 
 class BaffledTumblerProblem final : public TumblerProblem {
@@ -43,8 +48,12 @@ class BaffledTumblerProblem final : public TumblerProblem {
  private:
   BaffledTumblerProblem(const ProblemInputs& in, const TumblerSettings& settings);
 
+  nlohmann::json layer_storage() const;  // the layer-storage model's periodic kinematics (once)
+
   BaffleSettings baffle_;
   std::shared_ptr<const BaffleKinematics> kin_;
+  mutable std::once_flag storage_once_;
+  mutable nlohmann::json storage_;
 };
 
 void declare_baffle_keys(Schema& s);

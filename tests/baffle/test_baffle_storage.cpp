@@ -1,0 +1,142 @@
+// The baffled drum's layer-storage model (continuum/baffle_layer_storage.hpp, validation/baffle/
+// STORAGE.md): without a baffle its discrete steady state is the thin layer's, exactly; the cells'
+// rates sum to zero at any state and time, so the layer volume is conserved to round-off through
+// full cuts (which the test checks do occur); a wall stores exactly the bed's supply upstream of
+// it; bad input is refused; the case key runs it and reports it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "continuum/baffle_layer_storage.hpp"
+#include "../cli_run.hpp"
+
+using namespace segflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// The DEM size drum at 16 RPM (validation/baffle/size075long_rpm16.json: fill 0.345, 31.7 deg,
+// gamma_dot 20.9 1/s), where the R/2 plate walls the layer for part of the revolution.
+LayerStorageSpec size_drum(double length_over_R) {
+  LayerStorageSpec s;
+  s.sec = DrumSection::from_fill(0.03, 0.345);
+  s.theta = 31.7 * kDeg;
+  s.theta_s = 24.0 * kDeg;
+  s.omega = 16.0 * 2.0 * M_PI / 60.0;
+  s.shear_rate = 20.9;
+  s.baffle = {length_over_R * s.sec.R, 0.0, s.theta, s.omega};
+  s.cells = 40;
+  return s;
+}
+
+}  // namespace
+
+// No baffle: the discrete steady state is d_ss, its face fluxes are omega (L^2 - x^2)/2 and its
+// rates vanish, to round-off; one period changes nothing.
+TEST(LayerStorage, SteadyThinLayerWithoutBaffle) {
+  const LayerStorageModel m(size_drum(0.0));
+  const double L = size_drum(0.0).sec.L, w = size_drum(0.0).omega;
+  std::vector<double> q, r;
+  m.fluxes(0.0, m.steady_depth(), q);
+  m.rates(0.0, m.steady_depth(), r);
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    const double x = m.x_faces()[k], exact = 0.5 * w * (L * L - x * x);
+    EXPECT_NEAR(q[k], exact, 1e-13 * w * L * L) << k;
+  }
+  for (double v : r) EXPECT_LT(std::abs(v), 1e-12 * w * L);
+  const LayerStorageResult res = m.run_periodic({1e-10, 2, 12});
+  EXPECT_TRUE(res.converged);
+  EXPECT_EQ(res.periods, 1);
+  EXPECT_DOUBLE_EQ(res.full_cut_fraction, 0.0);
+  for (double f : res.mid_flux_ratio) EXPECT_NEAR(f, 1.0, 1e-9);
+}
+
+// At any state and time the cells' rates times their widths sum to zero (the face fluxes
+// telescope and the exchanges integrate -omega x over [-L, L]); at a full cut the walled face
+// carries nothing and the cells upstream of it gain exactly the bed's supply omega (L^2 - x_f^2)/2.
+TEST(LayerStorage, RatesConserveVolumeAndAWallStoresTheSupply) {
+  const LayerStorageSpec spec = size_drum(0.5);
+  const LayerStorageModel m(spec);
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-0.3, 0.6);
+  std::vector<double> q, r;
+  int walls = 0;
+  for (int n = 0; n < 720; ++n) {
+    const double t = (n + 0.5) / 720.0 * 2.0 * M_PI / spec.omega;
+    std::vector<double> d = m.steady_depth();
+    for (double& v : d) v += u(gen) * m.delta0();
+    m.fluxes(t, d, q);
+    m.rates(t, d, r);
+    double sum = 0.0, mag = 0.0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double dx = m.x_faces()[i + 1] - m.x_faces()[i];
+      sum += r[i] * dx;
+      mag += std::abs(r[i] * dx);
+    }
+    EXPECT_LT(std::abs(sum), 1e-14 * mag) << t;
+    const StorageObstruction o = m.obstruction(t, m.steady_depth());
+    if (!o.full) continue;
+    ++walls;
+    m.fluxes(t, m.steady_depth(), q);
+    m.rates(t, m.steady_depth(), r);
+    EXPECT_EQ(q[o.face], 0.0);
+    double up = 0.0;
+    for (std::size_t i = 0; i < o.face; ++i) up += r[i] * (m.x_faces()[i + 1] - m.x_faces()[i]);
+    const double xf = m.x_faces()[o.face], L = spec.sec.L;
+    EXPECT_NEAR(up, 0.5 * spec.omega * (L * L - xf * xf), 1e-12 * spec.omega * L * L) << t;
+  }
+  EXPECT_GT(walls, 10);  // the R/2 plate does wall the layer in this drum
+}
+
+// Through the periodic run, full cuts included, the layer volume stays at its initial value to
+// round-off, and the run reaches a state that repeats.
+TEST(LayerStorage, VolumeExactThroughFullCutsAndPeriodic) {
+  const LayerStorageModel m(size_drum(0.5));
+  const LayerStorageResult res = m.run_periodic({1e-6, 40, 12});
+  EXPECT_GT(res.full_cut_fraction, 0.02);
+  EXPECT_LT(res.mass_error_max, 1e-12);
+  EXPECT_TRUE(res.converged) << res.change_per_period.back();
+  EXPECT_GT(res.steps, 1000);
+  // The wall holds back what the bed supplies: the flux over the middle of the chord is not constant.
+  const auto [lo, hi] = std::minmax_element(res.mid_flux_ratio.begin(), res.mid_flux_ratio.end());
+  EXPECT_LT(*lo, 0.95);
+  EXPECT_GT(*hi, 1.05);
+}
+
+TEST(LayerStorage, BadInputThrows) {
+  LayerStorageSpec s = size_drum(0.5);
+  s.cells = 4;
+  EXPECT_THROW(LayerStorageModel{s}, std::invalid_argument);
+  s = size_drum(0.5);
+  s.theta_s = s.theta;
+  EXPECT_THROW(LayerStorageModel{s}, std::invalid_argument);
+  s = size_drum(1.5);
+  EXPECT_THROW(LayerStorageModel{s}, std::invalid_argument);
+}
+
+// The case key runs it from `segflow`, and a static angle above the dynamic one is refused (exit 2,
+// the key named, no output).
+TEST(LayerStorage, CaseKeyRunsItAndChecksTheStaticAngle) {
+  const fs::path dir = fs::temp_directory_path() / ("segflow_storage_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string c = "--case tumbler_baffle --quiet --json --no-plots --set numerics.cells_across=6 "
+                        "--set numerics.t_end=3.75 --set output.layer_storage=true --out '" + (dir / "o.h5").string() + "' ";
+  const test::CliResult bad = test::run_segflow(c + "--set flow.static_angle=35", dir);
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("flow.static_angle"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "o.h5"));
+  const test::CliResult ok = test::run_segflow(c, test::Stderr::dropped);
+  ASSERT_EQ(ok.status, 0) << ok.output;
+  const auto j = nlohmann::json::parse(ok.output);
+  const auto& s = j.at("regime").at("layer_storage");
+  EXPECT_LT(s.at("volume_error_max_relative").get<double>(), 1e-12);
+  EXPECT_EQ(s.at("phase").at("depth_m").size(), 12u);
+  EXPECT_TRUE(s.at("converged").get<bool>());
+  fs::remove_all(dir);
+}
