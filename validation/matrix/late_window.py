@@ -9,7 +9,8 @@ revolution; acetate/glass 17 RPM: from 1.1, drift +0.022 +- 0.003, mean 0.220 ag
 the last two revolutions). The last two revolutions are the nearest a run gets to its steady state;
 their drift is reported so a point still rising is visible.
 SE = max(autocorrelation-time SE (Sokal window), half-revolution batch-means SE), as
-validation/tumbler_dem/make_reference.py does for the whole window. Usage: late_window.py ID ...
+validation/tumbler_dem/make_reference.py does for the whole window.
+Usage: late_window.py [--dir FOLDER (dem; dem_seedN for other seeds)] ID ...
 """
 import importlib.util
 import json
@@ -58,10 +59,14 @@ def steady(ref):
 
 
 def main():
-    for pid in sys.argv[1:]:
-        ref = json.load(open(os.path.join(HERE, "dem", pid + ".json")))
+    args = sys.argv[1:]
+    folder = "dem"
+    if args[:1] == ["--dir"]:
+        folder, args = args[1], args[2:]
+    for pid in args:
+        ref = json.load(open(os.path.join(HERE, folder, pid + ".json")))
         out = steady(ref)
-        with open(os.path.join(HERE, "dem", pid + ".steady.json"), "w") as f:
+        with open(os.path.join(HERE, folder, pid + ".steady.json"), "w") as f:
             json.dump(out, f, indent=1)
             f.write("\n")
         print(f"{pid}: window {out['window_revolutions'][0]:.1f}-{out['window_revolutions'][1]:.1f} rev IS {out['IS']:.4f} +- {out['IS_se']:.4f}, drift {out['IS_drift_per_revolution']:+.4f} +- "
