@@ -72,7 +72,8 @@ const ClosureRegistry::Registration registration({
      {"A", "-", 2.6, 0.0, 100.0, "size term: Stokes drag correction", true},
      {"C", "-", 2.7, 1.0, 10.0, "size term: hole size / mean radial separation", true},
      {"phi0", "-", 0.74, 0.5, 1.0, "size term: maximum packing fraction", false},
-     {"lambda_power", "-", 2.0, 0.0, 4.0, "size term: exponent m of (1/lambda)^m (Eq. 6-7/6-9 print 2)", false}},
+     {"lambda_power", "-", 2.0, 0.0, 4.0, "size term: exponent m of (1/lambda)^m (Eq. 6-7/6-9 print 2)", false},
+     {"A_I", "-", 0.0, 0.0, 1000.0, "size term: free-fall saturation, A -> A / (1 + A_I I) (thesis: 0)", false}},
     [](const ParamValues& p, const ClosureContext& ctx) -> std::unique_ptr<Closure> {
       return std::make_unique<RheologyFamilyClosure>(p, ctx);
     }});

@@ -155,12 +155,11 @@ void add_size_curve(FitResult& res, const std::vector<SizePoint>& pts, const Rhe
   }
   res.I_err.assign(pts.size(), kNaN);
   res.plot_I = I_mean;
-  const Eigen::VectorXd p = Eigen::Vector4d(res.value("A"), res.value("C"), phi0, m);
+  const RheologySizeTerm::Constants k{res.value("A"), res.value("C"), phi0, m, res.value("A_I")};
   const double s_mean = pts.front().s;
-  res.curve = [rf, p, I_mean, s_mean](double r) {
-    const RheologySizeTerm::Constants k{p[0], p[1], p[2], p[3]};
-    return s_mean * k.A * r * r * rf.z_times_I(I_mean) * std::sqrt(rf.T_bar(I_mean)) *
-           RheologySizeTerm::passage_factor(r, rf.phi(I_mean), k);
+  res.curve = [rf, k, I_mean, s_mean](double r) {
+    return s_mean * k.A * RheologySizeTerm::saturation(I_mean, k) * r * r * rf.z_times_I(I_mean) *
+           std::sqrt(rf.T_bar(I_mean)) * RheologySizeTerm::passage_factor(r, rf.phi(I_mean), k);
   };
 }
 
@@ -172,21 +171,21 @@ FitResult fit_size_term(const RheologyData& data, const ParamValues& rheology, c
   auto fixed_or = [&](const char* n, double dflt) {
     return opt.fixed.has(n) ? opt.fixed[n] : size_fixed.has(n) ? size_fixed[n] : dflt;
   };
-  const double phi0 = fixed_or("phi0", 0.74), m = fixed_or("lambda_power", 0.0);
+  const double phi0 = fixed_or("phi0", 0.74), m = fixed_or("lambda_power", 0.0), A_I = fixed_or("A_I", 0.0);
   Problem pr;
   const std::vector<SizePoint> pts = size_points(data, pr);
   pr.function = "size";
-  pr.equation = "w_size = sqrt(g_n d) A lambda^-m r^2 z(I) I sqrt(T_bar(I)) [exp(-(r/L)^2) - exp(-(1/L)^2)], "
+  pr.equation = "w_size = sqrt(g_n d) A/(1 + A_I I) lambda^-m r^2 z(I) I sqrt(T_bar(I)) [exp(-(r/L)^2) - exp(-(1/L)^2)], "
                 "L = (C phi0/phi(I))^(1/3) - 1, lambda = (phi0/phi(I))^(1/3) - 1";
-  pr.names = {"A", "C", "phi0", "lambda_power"};
-  pr.p0.resize(4);
-  pr.p0 << 1.0, fixed_or("C", 2.7), phi0, m;
-  pr.free = {!opt.fixed.has("A"), !opt.fixed.has("C"), false, false};
+  pr.names = {"A", "C", "phi0", "lambda_power", "A_I"};
+  pr.p0.resize(5);
+  pr.p0 << 1.0, fixed_or("C", 2.7), phi0, m, A_I;
+  pr.free = {!opt.fixed.has("A"), !opt.fixed.has("C"), false, false, false};
   if (opt.fixed.has("A")) pr.p0[0] = opt.fixed["A"];
   auto shape = [rf, pts](int i, const Eigen::VectorXd& p) {  // w_size / A
     const SizePoint& q = pts[i];
-    const RheologySizeTerm::Constants k{1.0, p[1], p[2], p[3]};
-    return q.s * q.r * q.r * rf.z_times_I(q.I) * std::sqrt(rf.T_bar(q.I)) *
+    const RheologySizeTerm::Constants k{1.0, p[1], p[2], p[3], p[4]};
+    return q.s * RheologySizeTerm::saturation(q.I, k) * q.r * q.r * rf.z_times_I(q.I) * std::sqrt(rf.T_bar(q.I)) *
            RheologySizeTerm::passage_factor(q.r, rf.phi(q.I), k);
   };
   pr.model = [shape](double x, const Eigen::VectorXd& p, Eigen::VectorXd& g) {

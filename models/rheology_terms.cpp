@@ -67,7 +67,8 @@ double RheologySizeTerm::w_s(const FlowState& s) const {
   double zI = rf_.z_times_I(I);
   if (wet_.active()) zI = adjusted_coordination(zI, wet_.ratio(d, s.pressure));
   const double Zs_I = r * r * zI;  // Z_s = r^2 Z_bulk (Ch. 6)
-  return sign * std::sqrt(s.g_n * d) * k_.A * passage_factor(I) * Zs_I * std::sqrt(rf_.T_bar(I));  // Eq. 6-9
+  return sign * std::sqrt(s.g_n * d) * k_.A * saturation(I, k_) * passage_factor(I) * Zs_I *
+         std::sqrt(rf_.T_bar(I));  // Eq. 6-9, saturating in I
 }
 
 void RheologySizeTerm::check(const FlowState& s, const std::string& model, std::vector<std::string>& out) const {
@@ -84,7 +85,8 @@ void RheologySizeTerm::check(const FlowState& s, const std::string& model, std::
 std::string RheologySizeTerm::summary() const {
   return "d_small/d_large = " + format_number(m_.size_ratio()) + ", A = " + format_number(k_.A) +
          ", C = " + format_number(k_.C) + ", phi0 = " + format_number(k_.phi0) +
-         ", lambda_power = " + format_number(k_.lambda_power);
+         ", lambda_power = " + format_number(k_.lambda_power) +
+         (k_.A_I == 0.0 ? std::string() : ", A_I = " + format_number(k_.A_I));
 }
 
 }  // namespace segflow

@@ -55,7 +55,7 @@ class RheologyDensityTerm {
 };
 
 // Size term, Eq. 6-5...6-9 with the r -> 1 limit of src/physics.md §8 D1 (see rheology_size.cpp):
-//   w_s = +-sqrt(g_n d_l) A lambda^-m Z_s(I, r) sqrt(T_bar) I [P(r) - P(1)],
+//   w_s = +-sqrt(g_n d_l) A/(1 + A_I I) lambda^-m Z_s(I, r) sqrt(T_bar) I [P(r) - P(1)],
 //   P(r) = exp(-(r / Lambda)^2), Lambda = (C phi0/phi)^(1/3) - 1 (hole size, Eq. 6-7),
 //   Z_s = r^2 z(I) (z -> z_adj when wet), lambda = (phi0/phi)^(1/3) - 1, phi = phi(I), m = lambda_power.
 // P(r) - P(1) is the net passage: a hole passes a small grain with P(r) and an equal one with
@@ -64,7 +64,10 @@ class RheologySizeTerm {
  public:
   struct Constants {
     double A = 2.6, C = 2.7, phi0 = 0.74, lambda_power = 2.0;
-    static Constants from(const ParamValues& p) { return {p["A"], p["C"], p["phi0"], p["lambda_power"]}; }
+    double A_I = 0.0;  // free-fall saturation: A -> A / (1 + A_I I) (rheology_size.cpp; thesis 0)
+    static Constants from(const ParamValues& p) {
+      return {p["A"], p["C"], p["phi0"], p["lambda_power"], p.has("A_I") ? p["A_I"] : 0.0};
+    }
   };
   RheologySizeTerm(const Mixture& m, const ParamValues& rheology, Constants k, WetCorrection wet);
   double w_s(const FlowState& s) const;
@@ -72,6 +75,8 @@ class RheologySizeTerm {
   double passage_factor(double I) const;
   // The same for any size ratio r and packing fraction phi (for the fits).
   static double passage_factor(double r, double phi, const Constants& k);
+  // 1 / (1 + A_I I): the free fall's saturation at high I (1 for the thesis' A_I = 0).
+  static double saturation(double I, const Constants& k) { return 1.0 / (1.0 + k.A_I * I); }
   void check(const FlowState& s, const std::string& model, std::vector<std::string>& out) const;
   std::string summary() const;
 

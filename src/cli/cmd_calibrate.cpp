@@ -182,11 +182,11 @@ ParamValues parse_fixes() {
     }
     if (used != o.value.size()) throw InputError("--fix " + s + ": '" + o.value + "' is not a number");
     bool known = o.path == "beta" || o.path == "rho_power" || o.path == "A" || o.path == "C" || o.path == "phi0" ||
-                 o.path == "lambda_power";
+                 o.path == "lambda_power" || o.path == "A_I";
     for (const auto& spec : rheology_param_specs()) known = known || spec.name == o.path;
     if (!known)
       throw InputError("--fix " + s + ": unknown name '" + o.path +
-                       "'; allowed: the [rheology] names, beta, rho_power, A, C, phi0, lambda_power");
+                       "'; allowed: the [rheology] names, beta, rho_power, A, C, phi0, lambda_power, A_I");
     v.set(o.path, x, SourcePos{"<command line>", 0, 0});
   }
   return v;
@@ -291,6 +291,8 @@ std::string set_toml(const Fits& f, const Provenance& pv) {
   os << "\n[standard_error.rheology]\n" << se_r.str() << "\n[standard_error.closure]\n" << se_c.str();
   os << "\n[notes]\n\"closure.beta\" = \"held fixed: density intruders determine only k beta\"\n"
         "\"closure.phi0, closure.lambda_power\" = \"held fixed (0.74; 0: the passage factor is a probability)\"\n";
+  if (f.fixed.has("A_I"))
+    os << "\"closure.A_I\" = \"held fixed by --fix (A is fitted at it); the shear-cell size intruders have one I\"\n";
   if (f.fixed.has("rho_power"))
     os << "\"closure.rho_power\" = \"held fixed by --fix (k is fitted at it); runs at one density ratio cannot determine it\"\n";
   for (const auto& s : rheology_param_specs()) {

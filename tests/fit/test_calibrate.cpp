@@ -26,15 +26,16 @@ namespace {
 namespace fs = std::filesystem;
 
 // Synthetic size-intruder points from the term itself (d = 9 mm, g = 9.81).
-RheologyData size_points(double A, double C, const ParamValues& rheology, double noise, unsigned seed) {
+RheologyData size_points(double A, double C, const ParamValues& rheology, double noise, unsigned seed,
+                         double A_I = 0.0) {
   const RheologyFunctions rf(rheology);
   std::mt19937 gen(seed);
   std::normal_distribution<double> n01;
   RheologyData d;
   for (double I : {0.2, 0.35, 0.5})
     for (double r : {0.5, 0.6, 0.75, 0.9, 1.0}) {
-      const RheologySizeTerm::Constants k{A, C, 0.74, 0.0};
-      const double w = std::sqrt(9.81 * 9e-3) * A * r * r * rf.z_times_I(I) * std::sqrt(rf.T_bar(I)) *
+      const RheologySizeTerm::Constants k{A, C, 0.74, 0.0, A_I};
+      const double w = std::sqrt(9.81 * 9e-3) * A / (1.0 + A_I * I) * r * r * rf.z_times_I(I) * std::sqrt(rf.T_bar(I)) *
                        RheologySizeTerm::passage_factor(r, rf.phi(I), k);
       RheologyPoint p;
       p.I = I;
@@ -67,6 +68,22 @@ TEST(SizeFit, RecoversExactParametersAndVanishesAtEqualSize) {
   EXPECT_LT(f.curve(0.99), 0.05 * f.curve(0.5));
   ASSERT_EQ(f.r.size(), 15u);
   ASSERT_EQ(f.fitted.size(), 15u);
+}
+
+// The I-saturation A / (1 + A_I I) (rheology_size.cpp) held fixed: A and C come back exactly at it,
+// and the points made with A_I = 4 are not fitted exactly without it (the term depends on A_I).
+TEST(SizeFit, RecoversAAtAFixedISaturation) {
+  const ParamValues rh = resolve_params(rheology_param_specs(), {}, "rheology");
+  ParamValues fixed = fixed_size();
+  fixed.set("A_I", 4.0);
+  const RheologyData d = size_points(1.9, 2.4, rh, 0.0, 1, 4.0);
+  const FitResult f = fit_size_term(d, rh, {}, fixed);
+  EXPECT_NEAR(f.value("A"), 1.9, 1e-9 * 1.9);
+  EXPECT_NEAR(f.value("C"), 2.4, 1e-9 * 2.4);
+  EXPECT_EQ(f.value("A_I"), 4.0);
+  EXPECT_LT(f.chi2, 1e-16);
+  const FitResult g = fit_size_term(d, rh, {}, fixed_size());
+  EXPECT_GT(g.chi2, 1.0);  // I = 0.2-0.5: the saturation changes w by 1.8x over the points
 }
 
 TEST(SizeFit, StandardErrorsMatchReplicateScatter) {
@@ -170,11 +187,22 @@ TEST_F(Calibrate, TinyDemSetEndToEndIsTheSetTheContinuumUses) {
 TEST_F(Calibrate, ShippedDemFitSetIsTheFitOfItsStoredPoints) {
   const fs::path& dir = dir_;
   const std::string csv = std::string(SEGFLOW_SOURCE_DIR) + "/validation/fit/dem_calibration_points.csv";
-  const CliResult r =
-      run_segflow_quiet("calibrate --json --name dem-fit --points " + csv + " --out " + (dir / "refit").string());
+  // A_I comes from the DEM baffled drum (validation/fit/size_drum.py, size_drum.json), not from
+  // these points: the refit holds it there, as run_calibration.sh does.
+  std::ifstream drum_file(std::string(SEGFLOW_SOURCE_DIR) + "/validation/fit/size_drum.json");
+  ASSERT_TRUE(drum_file) << "validation/fit/size_drum.json";
+  const auto drum = nlohmann::json::parse(drum_file);
+  const ParameterSet& shipped = builtin_parameter_set("dem-fit");
+  const double A_I = drum.at("A_I_shipped").get<double>();
+  EXPECT_EQ(shipped.closure["A_I"], A_I);
+  EXPECT_NEAR(A_I, drum.at("A_I").get<double>(), 0.5 * drum.at("A_I_se").get<double>())
+      << "the shipped A_I is the drum fit's, rounded";
+  char fix[64];
+  std::snprintf(fix, sizeof fix, " --fix A_I=%.17g", A_I);
+  const CliResult r = run_segflow_quiet("calibrate --json --name dem-fit --points " + csv + fix + " --out " +
+                                        (dir / "refit").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
-  const ParameterSet& shipped = builtin_parameter_set("dem-fit");
   const ParameterSet refit = load_parameter_set((dir / "refit.toml").string(), "", {}, kParameterSetKey);
   for (const auto& [name, v] : refit.rheology.all())
     EXPECT_NEAR(shipped.rheology[name], v.value, 1e-9 * std::abs(v.value)) << name;
