@@ -10,7 +10,8 @@
 // so that its steady IS is within 0.005 of the case's own 28-streamtube grid (both recorded here,
 // measured by validation/matrix/coarse_grids.py).
 //
-// Per point, with SE the DEM's standard error read from the reference and Delta_0 = the recorded
+// Per point, with SE the DEM's standard error read from the multi-seed reference (dem/<id>.multi.json:
+// the seed-to-seed spread, which a single run's SE understates 3-5x) and Delta_0 = the recorded
 // IS_continuum(coarse) - IS_DEM:
 //  - the case is still the DEM drum of its reference (diameter, RPM, boxes, densities, sizes, c0,
 //    fill) and the reference is the recorded one (IS within 1e-6);
@@ -63,9 +64,26 @@ TEST_P(MatrixPoint, ContinuumAgainstStoredDemReference) {
   // The matrix's DEM steady IS: the last third of the run, at least two revolutions
   // (validation/matrix/late_window.py says why not the scene's MSER window).
   const auto st = read_json(source("validation/matrix/dem/" + std::string(p.id) + ".steady.json"));
+  // The multi-seed reference (validation/matrix/references.py): the mean over the point's seeds,
+  // SE from the seed-to-seed spread pooled over the matrix. Seed 1 is the run above.
+  const auto multi = read_json(source("validation/matrix/dem/" + std::string(p.id) + ".multi.json"));
   const auto& dc = ref.at("dem_case");
   const auto& ds = ref.at("dem_summary");
-  const double IS_dem = st.at("IS"), se = st.at("IS_se");
+  const double IS_dem = multi.at("IS"), se = multi.at("IS_se");
+  const auto& runs = multi.at("runs");
+  ASSERT_EQ(runs.size(), multi.at("realisations").get<std::size_t>());
+  ASSERT_GE(runs.size(), 1u);
+  EXPECT_EQ(runs[0].at("seed").get<long>(), 1);
+  EXPECT_NEAR(runs[0].at("IS").get<double>(), st.at("IS").get<double>(), 1e-12);
+  double sum = 0.0, within = 0.0;
+  for (const auto& run : runs) {
+    sum += run.at("IS").get<double>();
+    within += std::pow(run.at("IS_se").get<double>(), 2) / runs.size();
+  }
+  const double n = static_cast<double>(runs.size()), s_R = multi.at("pooled_sd");
+  EXPECT_NEAR(IS_dem, sum / n, 1e-12) << "the reference is the mean of its runs";
+  EXPECT_NEAR(se, std::sqrt(std::max(s_R * s_R, within) / n), 1e-12) << "SE from the pooled seed-to-seed spread";
+  EXPECT_GT(s_R, 0.0);
   EXPECT_NEAR(IS_dem, p.IS_dem, 1e-6) << "the DEM reference changed";
   ASSERT_GT(se, 0.0);
   ASSERT_LT(se, 0.02);

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Record, for the `matrix` ctest label (tests/matrix/test_matrix_points.cpp), each matrix point's
 coarsest grid whose steady IS stays within 0.005 of the case's own 28-streamtube grid, with that
-IS, the default-grid IS and the DEM reference's IS; writes tests/matrix/recorded_points.inc.
+IS, the default-grid IS and the DEM reference's multi-seed IS (dem/<id>.multi.json, references.py);
+writes tests/matrix/recorded_points.inc.
 Candidates: 8, 10, 12, 14, 16, 20 streamtubes (2 M columns). Runs the cases as they are (their
 flow.layer_exchange). Usage: coarse_grids.py [build/segflow]
 """
@@ -31,7 +32,7 @@ def main():
         rp = os.path.join(HERE, "dem", pid + ".json")
         if not os.path.exists(rp) or not os.path.exists(os.path.join(ROOT, "cases", f"matrix_{pid}.toml")):
             continue
-        dem = json.load(open(os.path.join(HERE, "dem", pid + ".steady.json")))["IS"]
+        dem = json.load(open(os.path.join(HERE, "dem", pid + ".multi.json")))["IS"]  # references.py
         full = steady_is(exe, pid, 28)
         for m in CANDIDATES + [28]:
             v = full if m == 28 else steady_is(exe, pid, m)

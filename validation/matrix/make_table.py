@@ -112,14 +112,22 @@ def main():
         st, s = (json.load(open(sp)) if os.path.exists(sp) else late_window.steady(ref)), ref["dem_summary"]
         nz = noise(pid, ref, p)
         IS, se = st["IS"], st["IS_se"]
+        mp = os.path.join(HERE, "dem", pid + ".multi.json")  # the multi-seed reference (references.py)
+        multi = json.load(open(mp)) if os.path.exists(mp) else None
+        if multi:
+            IS, se = multi["IS"], multi["IS_se"]
         row = {"id": pid, "mixture": p["mixture"], "role": p["role"], "rpm": float(p["rpm"]), "Fr": s["froude"],
                "fill": s["fill"], "boxes": s["boxes"], "IS_dem": IS, "IS_dem_se": se,
+               "seeds": multi["realisations"] if multi else 1,
+               "IS_dem_seed_runs": " ".join("%.4f" % r["IS"] for r in multi["runs"]) if multi else "%.4f" % st["IS"],
+               "IS_dem_seed1": st["IS"], "IS_dem_seed1_se": st["IS_se"],
                "IS_dem_drift_per_rev": st["IS_drift_per_revolution"], "IS_dem_drift_se": st["IS_drift_se_per_revolution"],
                "window_rev": "%.1f-%.1f" % tuple(st["window_revolutions"]), "plateau": st.get("plateau", False),
                "IS_dem_mser": ref["steady"]["IS"], "IS_dem_mser_se": ref["steady"]["IS_se"],
                "mser_window_rev": "%.1f-%.1f" % tuple(ref["steady"]["window_revolutions"]),
                "IS_dem_noise_free": math.sqrt(max(0.0, IS ** 2 - nz["binomial_variance"])) if nz else float("nan"),
-               "IS_random_mixing": s["IS_random_mixing"], "ISn_dem": st["IS_normalized"],
+               "IS_random_mixing": s["IS_random_mixing"],
+               "ISn_dem": st["IS_normalized"] * (IS / st["IS"]),  # seed 1's normalisation, scaled to the mean
                "theta_dem_deg": s["dynamic_angle"], "gdot_dem": s["layer_shear_rate"], "gdot_dem_se": s["layer_shear_rate_se"] if s["layer_shear_rate_se"] is not None else float("nan"),
                "delta_dem_m": s["layer_thickness"], "dem_cpu_s": ref["provenance"]["cpu_time_s"]}
         for ex in EXCHANGES + ["given-angle", "savage-kD", None]:
@@ -161,12 +169,14 @@ def main():
 
 
 def write_md(rows):
-    lines = ["| point | mixture | RPM | Fr | fill | DEM IS ± SE (window, rev) | DEM drift /rev | plateau | DEM MSER plateau (window, rev) | DEM IS noise-free | continuum thin-layer | Δ | Δ/SE | ΔISn | continuum mass-consistent | Δ | Δ/SE | **default (mu-of-I angle, DEM-MSD k_D, default exchange): IS, Δ, Δ/SE** | given angle: IS, Δ | Savage k_D 0.042: IS, Δ | DEM CPU s | continuum CPU s (thin, mc) | θ DEM / model | γ̇ DEM / model / given-angle (1/s) | δ DEM / δ0 model (mm) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["DEM IS = mean over seeds (references.py: SE from the pooled seed-to-seed spread); seed 1 ± its within-run SE beside.", "",
+             "| point | mixture | RPM | Fr | fill | DEM IS ± SE (seeds: runs) | DEM seed 1 ± SE (window, rev) | DEM drift /rev | plateau | DEM MSER plateau (window, rev) | DEM IS noise-free | continuum thin-layer | Δ | Δ/SE | ΔISn | continuum mass-consistent | Δ | Δ/SE | **default (mu-of-I angle, DEM-MSD k_D, default exchange): IS, Δ, Δ/SE** | given angle: IS, Δ | Savage k_D 0.042: IS, Δ | DEM CPU s | continuum CPU s (thin, mc) | θ DEM / model | γ̇ DEM / model / given-angle (1/s) | δ DEM / δ0 model (mm) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
             f"| {r['id']}{' (cal.)' if r['role'] == 'calibration' else ''} | {r['mixture']} | {r['rpm']:g} | {r['Fr']:.1e} | {r['fill']:.3f} | "
-            f"{r['IS_dem']:.4f} ± {r['IS_dem_se']:.4f} ({r['window_rev']}) | {r['IS_dem_drift_per_rev']:+.4f} ± {r['IS_dem_drift_se']:.4f} | "
+            f"{r['IS_dem']:.4f} ± {r['IS_dem_se']:.4f} ({r['seeds']}: {r['IS_dem_seed_runs']}) | "
+            f"{r['IS_dem_seed1']:.4f} ± {r['IS_dem_seed1_se']:.4f} ({r['window_rev']}) | {r['IS_dem_drift_per_rev']:+.4f} ± {r['IS_dem_drift_se']:.4f} | "
             f"{'yes' if r['plateau'] else 'no'} | "
             f"{r['IS_dem_mser']:.4f} ± {r['IS_dem_mser_se']:.4f} ({r['mser_window_rev']}) | "
             f"{r['IS_dem_noise_free']:.4f} | {r['IS_thin']:.4f} | {r['d_thin']:+.4f} | {r['z_thin']:+.1f} | {r['dn_thin']:+.4f} | "
