@@ -118,6 +118,7 @@ void adopt_periodic(ContinuumResult& r, const PeriodicStats& st, const PeriodicO
   s.change_per_period = st.change;
   s.periods_to_IS = periods_to_settle(s.IS_mean_per_period);
   summarise_last_period(r.t, r.IS, T, bp.baffle().spec.angle0 / (2.0 * M_PI), bp.baffle().phase_bins, s);
+  if (bp.baffle().layer_storage) s.layer_storage = bp.layer_storage();
   s.IS_normalized_mean = window_mean(r.t, r.IS_normalized, r.t.back() - T, r.t.back());
   r.steady_reached = st.converged;
   r.t_steady = static_cast<double>(s.periods_to_IS - 1) * T;
@@ -180,7 +181,7 @@ ContinuumResult run_periodic(ContinuumProblem& problem, const NumericsOptions& o
 nlohmann::json periodic_json(const PeriodicSummary& s) {
   nlohmann::json phase = nlohmann::json::array();
   for (double v : s.IS_phase) phase.push_back(json_number(v));
-  return {{"period_s", s.period},
+  nlohmann::json j = {{"period_s", s.period},
           {"converged", s.converged},
           {"periodic_tol", s.tol},
           {"periods", s.periods},
@@ -193,7 +194,45 @@ nlohmann::json periodic_json(const PeriodicSummary& s) {
           {"IS_phase", phase},
           {"change_per_period", s.change_per_period},
           {"IS_mean_per_period", s.IS_mean_per_period}};
+  if (!s.layer_storage.is_null()) j["layer_storage"] = s.layer_storage;
+  return j;
 }
+
+namespace {
+
+// The storage model's phase-binned profiles (JSON rows, null = NaN) as a bins x cells dataset.
+void write_rows(Hdf5File& f, const std::string& path, const nlohmann::json& rows, const std::string& units,
+                const std::string& what) {
+  std::vector<double> v;
+  for (const auto& row : rows)
+    for (const auto& x : row) v.push_back(x.is_null() ? NAN : x.get<double>());
+  const std::size_t cols = rows.empty() ? 0 : rows[0].size();
+  f.write(path, v, rows.size(), cols, units, what);
+}
+
+std::vector<double> numbers(const nlohmann::json& a) {
+  std::vector<double> v;
+  for (const auto& x : a) v.push_back(x.is_null() ? NAN : x.get<double>());
+  return v;
+}
+
+void write_storage_h5(Hdf5File& f, const nlohmann::json& j) {
+  const std::string g = "/periodic/layer_storage";
+  const auto& p = j.at("phase");
+  f.write(g + "/x", numbers(j.at("x_m")), "m", "cell centres along the chord");
+  f.write(g + "/steady_depth", numbers(j.at("steady_depth_m")), "m", "steady thin-layer depth");
+  write_rows(f, g + "/depth", p.at("depth_m"), "m", "per phase bin: time-mean layer depth (< 0: a hollow below the steady bottom)");
+  write_rows(f, g + "/flux", p.at("flux_m2_per_s"), "m^2/s", "per phase bin: time-mean layer flux at the cell centres");
+  write_rows(f, g + "/surface_detrended", p.at("surface_detrended_m"), "m", "per phase bin: surface less its least-squares line");
+  f.write(g + "/tilt", numbers(p.at("tilt_deg")), "deg", "per phase bin: tilt of the surface's line (+ steeper)");
+  f.write(g + "/mid_chord_flux_ratio", numbers(p.at("mid_chord_flux_ratio")), "-", "per phase bin: flux over |x| < L/2 / period mean");
+  f.attr(g, "volume_error_max_relative", j.at("volume_error_max_relative").get<double>());
+  f.attr(g, "full_cut_fraction_of_period", j.at("full_cut_fraction_of_period").get<double>());
+  f.attr(g, "periods", j.at("periods").get<long>());
+}
+
+}  // namespace
+
 
 void write_periodic_h5(Hdf5File& f, const PeriodicSummary& s) {
   const std::string g = "/periodic";
@@ -209,6 +248,7 @@ void write_periodic_h5(Hdf5File& f, const PeriodicSummary& s) {
   f.attr(g, "IS_period_min", s.IS_min);
   f.attr(g, "IS_period_max", s.IS_max);
   f.attr(g, "IS_phase_bins_mean", s.IS_phase_mean);
+  if (!s.layer_storage.is_null()) write_storage_h5(f, s.layer_storage);
 }
 
 }  // namespace segflow

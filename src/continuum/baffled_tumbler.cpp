@@ -29,7 +29,7 @@ void declare_baffle_keys(Schema& s) {
   s.add(int_key("output.phase_bins", 12, 1, 3600, "bins of the baffle angle for the phase-resolved IS (the DEM's tumbler.phase_bins)"));
   s.add(bool_key("output.layer_storage", false,
                  "also solve the time-varying layer-storage model (the baffle as weir / gate / wall; validation/baffle/STORAGE.md) "
-                 "to its periodic state and report its phase-binned depth, flux and surface under regime.layer_storage "
+                 "to its periodic state and report its phase-binned depth, flux and surface under periodic.layer_storage "
                  "(kinematics only: the segregation runs on the quasi-steady layer)"));
   s.add(real_key("geometry.baffle_thickness", "m", 0.0, 0.0, 0.1,
                  "the plate's thickness, for the layer-storage model only (it obstructs its line +- half of it; the DEM's "
@@ -95,7 +95,6 @@ nlohmann::json BaffledTumblerProblem::regime() const {
   j["baffle_in_layer_fraction_of_period"] = static_cast<double>(inside) / kRegimeAngles;
   j["baffle_full_cut_fraction_of_period"] = static_cast<double>(full) / kRegimeAngles;
   j["baffle_max_depth_fraction"] = deepest;
-  if (baffle_.layer_storage) j["layer_storage"] = layer_storage();
   return j;
 }
 

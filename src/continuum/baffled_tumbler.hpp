@@ -43,12 +43,12 @@ class BaffledTumblerProblem final : public TumblerProblem {
   std::unique_ptr<ContinuumProblem> at_resolution(std::size_t n) const override;
 
   const BaffleKinematics& kinematics() const { return *kin_; }
+  // The layer-storage model's periodic kinematics (baffle_layer_storage.hpp), solved once.
+  nlohmann::json layer_storage() const;
   const BaffleSettings& baffle() const { return baffle_; }
 
  private:
   BaffledTumblerProblem(const ProblemInputs& in, const TumblerSettings& settings);
-
-  nlohmann::json layer_storage() const;  // the layer-storage model's periodic kinematics (once)
 
   BaffleSettings baffle_;
   std::shared_ptr<const BaffleKinematics> kin_;

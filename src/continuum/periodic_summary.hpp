@@ -22,6 +22,7 @@ struct PeriodicSummary {
   std::vector<double> IS_phase;               // last period, per bin of the baffle angle (bin p: [p, p+1) 360/P deg)
   std::vector<double> change_per_period;      // max |c(nT) - c((n-1)T)|
   std::vector<double> IS_mean_per_period;     // time-averaged IS of each period
+  nlohmann::json layer_storage;               // output.layer_storage: the storage model's periodic kinematics (else null)
 };
 
 nlohmann::json periodic_json(const PeriodicSummary& s);

@@ -134,7 +134,7 @@ TEST(LayerStorage, CaseKeyRunsItAndChecksTheStaticAngle) {
   const test::CliResult ok = test::run_segflow(c, test::Stderr::dropped);
   ASSERT_EQ(ok.status, 0) << ok.output;
   const auto j = nlohmann::json::parse(ok.output);
-  const auto& s = j.at("regime").at("layer_storage");
+  const auto& s = j.at("periodic").at("layer_storage");
   EXPECT_LT(s.at("volume_error_max_relative").get<double>(), 1e-12);
   EXPECT_EQ(s.at("phase").at("depth_m").size(), 12u);
   EXPECT_TRUE(s.at("converged").get<bool>());

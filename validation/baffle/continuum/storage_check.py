@@ -13,8 +13,9 @@ geometry.baffle_thickness = the DEM baffle's particle diameter, keeps the model'
   - where the plate obstructs the layer (model) and where the DEM finds the baffle inside its layer.
 The DEM's own noise on a phase bin is estimated from the bins in which neither finds the plate in
 the layer (there both should read 1 / 0), so a difference can be judged against it.
-Usage (repository root): validation/baffle/continuum/storage_check.py BUILD_DIR [RUN ...] [--set KEY=VALUE ...]
-Writes validation/baffle/continuum/storage_check.md (and storage/<run>.json)."""
+Usage (repository root): validation/baffle/continuum/storage_check.py BUILD_DIR [RUN ...] [--set KEY=VALUE ...] [--tag TAG] [--reuse]
+(--reuse: compare the stored storage/<run>[_TAG].json without running segflow.) Writes validation/baffle/continuum/storage_check[_TAG].md (and storage/<run>[_TAG].json); a --set after the
+defaults overrides them (e.g. --set geometry.baffle_thickness=0 --tag thin)."""
 import json
 import math
 import os
@@ -36,7 +37,7 @@ def conditions(run):
     return j, t["tumbler"]["rpm"], j["fill"], j["dynamic_angle"], j["layer_shear_rate"], t["particle"]["d"]
 
 
-def run_model(seg, run, extra):
+def run_model(seg, run, extra, tag):
     j, rpm, fill, theta, gdot, d = conditions(run)
     with tempfile.TemporaryDirectory() as tmp:
         cmd = ["nice", "-n", "10", seg, "--case", "tumbler_baffle", "--quiet", "--json", "--no-plots",
@@ -45,11 +46,11 @@ def run_model(seg, run, extra):
                "--set", "output.layer_storage=true", "--set", "numerics.cells_across=6",
                "--set", "numerics.t_end=%r" % (60.0 / rpm), "--out", os.path.join(tmp, "o.h5")] + extra
         out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-    m = json.loads(out)["regime"]["layer_storage"]
+    m = json.loads(out)["periodic"]["layer_storage"]
     m["conditions"] = {"rpm": rpm, "fill": fill, "dynamic_angle_deg": theta, "shear_rate": gdot, "baffle_thickness_m": d,
                        "extra": extra}
     os.makedirs(store, exist_ok=True)
-    json.dump(m, open(os.path.join(store, run + ".json"), "w"), indent=1)
+    json.dump(m, open(os.path.join(store, run + tag + ".json"), "w"), indent=1)
     return j, m
 
 
@@ -117,7 +118,9 @@ def compare(run, dem, m):
             "noise": noise, "quiet": len(quiet),
             "rms_qs": rms([v - 1 for v in dq]), "rms_storage": rms([a - b for a, b in zip(dq, mq)]),
             "corr_q": corr(dq, mq), "rms_tilt_qs": rms(dem_tilt), "rms_tilt": rms([a - b for a, b in zip(dem_tilt, mtilt)]),
-            "corr_tilt": corr(dem_tilt, mtilt), "rms_h_qs": rms([v - 1 for v in dh]),
+            "corr_tilt": corr(dem_tilt, mtilt),
+            "cut_both": sum(a and b for a, b in zip(dem_in, mod_in)), "cut_dem": sum(a and not b for a, b in zip(dem_in, mod_in)),
+            "cut_model": sum(b and not a for a, b in zip(dem_in, mod_in)), "rms_h_qs": rms([v - 1 for v in dh]),
             "rms_h": rms([a - b for a, b in zip(dh, mh)]), "srf_dem": rms([s for s, _ in srf]),
             "srf_diff": rms([s - t for s, t in srf]), "dem_in": dem_in, "mod_in": mod_in, "m": m}
 
@@ -127,34 +130,45 @@ def main():
     if not args:
         sys.exit(__doc__)
     seg = os.path.realpath(os.path.join(args[0], "segflow"))
-    extra, runs, k = [], [], 1
+    extra, runs, k, tag, reuse = [], [], 1, "", False
     while k < len(args):
-        if args[k] == "--set":
+        if args[k] == "--reuse":
+            reuse = True
+            k += 1
+        elif args[k] == "--tag":
+            tag = "_" + args[k + 1]
+            k += 2
+        elif args[k] == "--set":
             extra += ["--set", args[k + 1]]
             k += 2
         else:
             runs.append(args[k])
             k += 1
+    named = "".join(" " + r for r in runs)
     runs = runs or DEFAULT_RUNS
     res = []
     for run in runs:
-        dem, m = run_model(seg, run, extra)
+        if reuse:
+            dem, m = json.load(open(os.path.join(dem_dir, run + ".json"))), json.load(open(os.path.join(store, run + tag + ".json")))
+        else:
+            dem, m = run_model(seg, run, extra, tag)
         res.append(compare(run, dem, m))
     out = ["# The layer-storage model against the DEM's phase averages", "",
            "`validation/baffle/continuum/storage_check.py build%s` (model: src/continuum/baffle_layer_storage.*, "
            "validation/baffle/STORAGE.md; DEM: validation/baffle/<run>.json). Per run, over the phase bins: RMS of "
            "DEM - model for the quasi-steady layer (qs: flux ratio 1, tilt 0, depth ratio 1) and the storage model, "
            "their correlation, and the DEM's noise (RMS of its flux ratio - 1 in the bins where neither has the plate "
-           "in the layer)." % "".join(" --set " + e for e in extra[1::2]), "",
+           "in the layer)." % (named + "".join(" --set " + e for e in extra[1::2]) + (" --tag " + tag[1:] if tag else "")), "",
            "| run | full-cut share of the period (model) | volume error | periods | flux ratio: DEM noise | RMS qs | RMS storage | corr | "
-           "tilt deg: RMS qs | RMS storage | corr | centre depth ratio: RMS qs | RMS storage | surface mm: DEM RMS | RMS DEM - model |",
-           "|" + "---|" * 15]
+           "tilt deg: RMS qs | RMS storage | corr | centre depth ratio: RMS qs | RMS storage | surface mm: DEM RMS | RMS DEM - model | "
+           "bins with the plate in the layer: both / DEM only / model only |",
+           "|" + "---|" * 16]
     for r in res:
         m = r["m"]
-        out.append("| %s | %.3f | %.1e | %d | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f |" % (
+        out.append("| %s | %.3f | %.1e | %d | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %d / %d / %d |" % (
             r["run"], m["full_cut_fraction_of_period"], m["volume_error_max_relative"], m["periods"], r["noise"],
             r["rms_qs"], r["rms_storage"], r["corr_q"], r["rms_tilt_qs"], r["rms_tilt"], r["corr_tilt"], r["rms_h_qs"],
-            r["rms_h"], r["srf_dem"] * 1e3, r["srf_diff"] * 1e3))
+            r["rms_h"], r["srf_dem"] * 1e3, r["srf_diff"] * 1e3, r["cut_both"], r["cut_dem"], r["cut_model"]))
     out += ["", "Per phase bin (DEM / storage model): mid-chord flux ratio, tilt (deg), plate in the layer (D: DEM's cut, M: "
             "model's obstruction, F: model full cut > half the bin).", ""]
     for r in res:
@@ -170,7 +184,7 @@ def main():
         out.append("| plate | " + " | ".join(("D" if d else "") + ("M" if mm else "") + ("F" if f > 0.5 else "")
                                           for d, mm, f in zip(r["dem_in"], r["mod_in"], full)) + " |")
         out.append("")
-    open(os.path.join(here, "storage_check.md"), "w").write("\n".join(out) + "\n")
+    open(os.path.join(here, "storage_check%s.md" % tag), "w").write("\n".join(out) + "\n")
     print("\n".join(out))
 
 
