@@ -52,8 +52,12 @@ Schema continuum_schema(const std::string& geometry, const std::string& closure,
                 "when coarser than the companion (0: the geometry's choice, tumbler 10 streamtubes, shear cell the companion)"));
   s.add(bool_key("numerics.newton_krylov", true,
                  "Newton from a guess (the finer grids, a sweep's neighbour, numerics.t_steady = none) first tries "
-                 "Newton-Krylov: GMRES preconditioned by a KLU factorisation refreshed every 10 iterations (false: "
+                 "Newton-Krylov: GMRES preconditioned by a KLU factorisation (numerics.krylov_preconditioner; false: "
                  "exact Newton, one factorisation per iteration)"));
+  s.add(string_key("numerics.krylov_preconditioner", std::string("first_order"), {"first_order", "second_order"},
+                   "Newton-Krylov's preconditioner: first_order (the LU of the first-order scheme's Jacobian, refreshed "
+                   "every iteration, where the geometry has that scheme: the tumbler) or second_order (the LU of the "
+                   "scheme's own Jacobian, refreshed every 10 iterations, 20 above 20 000 unknowns)"));
   s.add_table_doc("initial", "Initial state.");
   s.add(string_key("initial.state", std::string("mixed"), {"mixed", "segregated", "inverted"},
                    "mixed: c = c0 everywhere; segregated: species 1 on top; inverted: species 1 at the bottom"));
@@ -103,6 +107,7 @@ std::unique_ptr<LoadedCase> load_continuum_case(RawCase raw, const std::vector<O
   L.numerics.accuracy = c.real("numerics.accuracy");
   L.numerics.t_steady = c.str("numerics.t_steady") == "integrate";
   L.numerics.newton_krylov = c.boolean("numerics.newton_krylov");
+  L.numerics.first_order_preconditioner = c.str("numerics.krylov_preconditioner") == "first_order";
   L.numerics.t_steady_grid = c.integer("numerics.t_steady_grid");
   ProblemInputs in;
   in.c = &L.resolved;

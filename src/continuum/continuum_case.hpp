@@ -29,6 +29,7 @@ struct NumericsOptions {
   bool t_steady = true;                  // Newton path: time-integrate for t_steady (false: Newton from the initial state, no time)
   long t_steady_grid = 0;                // grid of the t_steady integration (0: the problem's choice; see problem.hpp)
   bool newton_krylov = true;             // Newton from a guess: Newton-Krylov with a stale-LU preconditioner first
+  bool first_order_preconditioner = true;  // ... that LU from the first-order scheme's Jacobian, where there is one
 };
 
 struct LoadedCase {

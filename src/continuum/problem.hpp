@@ -42,6 +42,10 @@ class ContinuumProblem {
   // reconstruction, smooth fluxes) and back. The steady solve uses its root as a continuation
   // start when Newton on the second-order scheme fails (its limiters' kinks). false: no variant.
   virtual bool set_low_order(bool /*on*/) { return false; }
+  // The steady system of that first-order variant on its own, sparser pattern, whatever the
+  // set_low_order state: its Jacobian's LU preconditions Newton-Krylov on the second-order
+  // steady system at a fraction of the fill (nullptr: none; the second-order LU is used).
+  virtual FvSystem* steady_preconditioner() { return nullptr; }
   // The time system linearised about the steady state c for modes e^{-sigma t}: a system whose
   // Jacobian at c is that linearisation (a delay tau becomes the gain e^{sigma tau} on the
   // departure from c). Default: the system itself (no memory). Valid until the next call.

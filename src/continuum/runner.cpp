@@ -44,6 +44,11 @@ constexpr long kGuessIters = 40;
 // (50 624) the solve takes 11 iterations and a second LU was ~20 % of the run; on the default grid
 // every 20 made Newton-Krylov fail more often at high Peclet numbers (density ratio 20: 0.21 ->
 // 0.36 s CPU), so small systems keep 10 (validation/tumbler/NOTES.md, session 7).
+// Where the problem has a first-order variant (the tumbler), its Jacobian's LU preconditions
+// instead, refreshed at every iteration: on the first-order pattern (5 neighbours, not 9) the LU
+// has ~4.6x less fill and costs 20-25x less, and the fresh preconditioner takes fewer iterations
+// than the stale second-order one (224 tubes: 13 -> 6 Newton, 79 -> 31 GMRES iterations, total
+// 8.4 -> 2.5 s CPU; validation/tumbler/NOTES.md, session 8).
 constexpr long kKrylovSetupEvery = 10, kKrylovSetupEveryLarge = 20;
 constexpr std::size_t kKrylovLarge = 20000;
 
@@ -434,16 +439,19 @@ bool newton_from_guess(ContinuumProblem& p, const NumericsOptions& opt, std::vec
   so.ftol = 0.1 * opt.steady_tol;
   const std::vector<double> guess = c;
   long iters = 0;
+  FvSystem* first_order = opt.first_order_preconditioner ? p.steady_preconditioner() : nullptr;
   auto attempt = [&](long setup_every, long max_iters = kGuessIters, bool krylov = false) {
     so.krylov = krylov;
     so.setup_every = !krylov ? setup_every : c.size() >= kKrylovLarge ? kKrylovSetupEveryLarge : kKrylovSetupEvery;
+    so.preconditioner = krylov ? first_order : nullptr;
+    if (so.preconditioner) so.setup_every = 1;  // its LU is cheap: fresh at every iteration
     so.max_iters = max_iters;
     stats = checked_newton(p, *steady, stencil, c, so);
     iters += stats.iters;
     stats.iters = iters;
     return stats.converged;
   };
-  how = "KINSOL Newton-Krylov";
+  how = first_order ? "KINSOL Newton-Krylov (first-order preconditioner)" : "KINSOL Newton-Krylov";
   if (opt.newton_krylov && attempt(1, kGuessIters, true)) return true;
   c = guess;
   how = "KINSOL exact Newton";

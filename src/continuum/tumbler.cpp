@@ -295,7 +295,19 @@ void TumblerProblem::ModeView::rhs(double, const double* c, double* g) {
   p_.evaluate(0.0, c, g, false);
 }
 
-SparsityPattern TumblerProblem::jacobian_pattern() const {
+void TumblerProblem::LowOrderView::rhs(double, const double* c, double* g) {
+  struct Guard {
+    bool& flag;
+    bool was;
+    ~Guard() { flag = was; }
+  } guard{p_.low_order_, p_.low_order_};
+  p_.low_order_ = true;
+  p_.evaluate(0.0, c, g, true);
+}
+
+SparsityPattern TumblerProblem::jacobian_pattern() const { return pattern(2); }
+
+SparsityPattern TumblerProblem::pattern(long reach) const {
   constexpr std::size_t kNone = StreamtubeGrid::kNone;
   const auto& ncol = grid_.cells_per_column();
   const std::size_t n_layer = grid_.cells();
@@ -305,16 +317,17 @@ SparsityPattern TumblerProblem::jacobian_pattern() const {
       const std::size_t n = grid_.cell(i, j);
       auto& r = rows[n];
       r.push_back(static_cast<long>(n));
-      for (long d = -2; d <= 2; ++d) {  // MUSCL stencil across the layer
+      for (long d = -reach; d <= reach; ++d) {  // MUSCL stencil across the layer
         const long jj = static_cast<long>(j) + d;
         if (d != 0 && jj >= 0 && jj < static_cast<long>(ncol[i]))
           r.push_back(static_cast<long>(grid_.cell(i, static_cast<std::size_t>(jj))));
       }
-      // ... and along the tube, two cells each way.
-      for (std::size_t m = grid_.up_cell()[n], k = 0; m != kNone && k < 2; m = grid_.up_cell()[m], ++k)
-        r.push_back(static_cast<long>(m));
-      for (std::size_t m = grid_.down_cell()[n], k = 0; m != kNone && k < 2; m = grid_.down_cell()[m], ++k)
-        r.push_back(static_cast<long>(m));
+      // ... and along the tube: `reach` cells upstream, one fewer downstream (upwind fluxes: the
+      // right face reads n and, for MUSCL, the slope at n, which reads the next cell down).
+      std::size_t m = grid_.up_cell()[n];
+      for (long k = 0; m != kNone && k < reach; m = grid_.up_cell()[m], ++k) r.push_back(static_cast<long>(m));
+      m = grid_.down_cell()[n];
+      for (long k = 0; m != kNone && k + 1 < reach; m = grid_.down_cell()[m], ++k) r.push_back(static_cast<long>(m));
     }
   for (std::size_t k = 0; k < grid_.bands(); ++k) {
     const auto out = static_cast<long>(grid_.outflow_cell(k));

@@ -73,6 +73,7 @@ class TumblerProblem : public ContinuumProblem, public FvSystem {
     low_order_ = on;
     return true;
   }
+  FvSystem* steady_preconditioner() override { return steady_system() ? &low_view_ : nullptr; }
   void adopt_steady_state(double t, const double* c) override { bed_.hold(t, outflows(c)); }
   FvSystem& mode_system(double sigma, const double* c) override;
   std::vector<std::pair<std::size_t, double>> delay_columns() const override {
@@ -133,6 +134,18 @@ class TumblerProblem : public ContinuumProblem, public FvSystem {
    private:
     TumblerProblem& p_;
   };
+  // The first-order steady system (steady_preconditioner) on its nearest-neighbour pattern.
+  class LowOrderView final : public FvSystem {
+   public:
+    explicit LowOrderView(TumblerProblem& p) : p_(p) {}
+    std::size_t size() const override { return p_.size(); }
+    void rhs(double, const double* c, double* g) override;
+    SparsityPattern jacobian_pattern() const override { return p_.pattern(1); }
+    const std::vector<double>& mass_weights() const override { return p_.mass_weights(); }
+
+   private:
+    TumblerProblem& p_;
+  };
   // The delay system linearised about a steady state (mode_system): inflow = base + gain (c_out - base).
   class ModeView final : public FvSystem {
    public:
@@ -148,6 +161,8 @@ class TumblerProblem : public ContinuumProblem, public FvSystem {
   // rhs of the delay system (steady = false) or of its steady limit (steady = true).
   void evaluate(double t, const double* c, double* dcdt, bool steady);
   void build_faces();
+  // Jacobian pattern of a scheme whose fluxes read `reach` cells each way (2: MUSCL, 1: first order).
+  SparsityPattern pattern(long reach) const;
   std::vector<double> outflows(const double* c) const;
 
   ProblemInputs in_;  // without the case: enough to build the drum again on another grid
@@ -170,6 +185,7 @@ class TumblerProblem : public ContinuumProblem, public FvSystem {
   bool low_order_ = false;  // first order, donor-acceptor flux (steady-solve continuation only)
   std::vector<double> sx_, sy_, fx_, fy_, cin_;  // scratch of evaluate: slopes, fluxes, bed inflow
   SteadyView steady_view_{*this};
+  LowOrderView low_view_{*this};
   ModeView mode_view_{*this};
   bool mode_ = false;                          // evaluate() inside ModeView::rhs
   std::vector<double> mode_base_, mode_gain_;  // per band: steady outflow, e^{sigma tau}

@@ -42,19 +42,37 @@ void check(int flag, const char* what) {
   if (flag < 0) throw NumericalError(std::string(what) + " failed: " + sundials::flag_name(KINGetReturnFlagName(flag)));
 }
 
-struct Problem {
+// A system's coloured FD Jacobian, scaled like G, on its pattern with the conservation row added.
+struct Assembly {
   FvSystem* sys = nullptr;
-  const std::vector<double>* w = nullptr;
-  double mass = 0.0, wsum = 0.0, rate = 1.0;
-  std::size_t row = 0;
   std::unique_ptr<ColouredJacobian> jac;
   SparsityPattern full;               // pattern + the conservation row in every column
   std::vector<long> base_to_full;     // index of each base-pattern entry in `full`
   std::vector<long> row_entry;        // per column: index of the conservation-row entry in `full`
   std::vector<double> g, values;
+};
+
+void augment_pattern(Assembly& a, const SparsityPattern& base, std::size_t n, std::size_t row);
+
+struct Problem {
+  FvSystem* sys = nullptr;
+  const std::vector<double>* w = nullptr;
+  double mass = 0.0, wsum = 0.0, rate = 1.0;
+  std::size_t row = 0;
+  Assembly own, other;                 // the residual's Jacobian; a separate preconditioner's
+  Assembly* pre = &own;                // the one the preconditioner factors
   long jac_rhs = 0;
   std::exception_ptr saved;
   std::string last_message;
+
+  void init(Assembly& a, FvSystem& s, std::size_t n) {
+    a.sys = &s;
+    const SparsityPattern base = s.jacobian_pattern();
+    a.jac = std::make_unique<ColouredJacobian>(base);
+    a.g.resize(n);
+    a.values.resize(base.nnz());
+    augment_pattern(a, base, n, row);
+  }
 
   // G scaled: rows / rate; conservation row: relative mass defect.
   void evaluate(const double* c, double* out) {
@@ -80,12 +98,12 @@ struct Problem {
     }
   }
 
-  // The coloured FD Jacobian of the scaled G at c, with the conservation row, into J.
-  void fill_jacobian(const double* c, SUNMatrix J) {
-    sys->rhs(0.0, c, g.data());
-    jac->evaluate(*sys, 0.0, c, g.data(), values.data());
-    jac_rhs += jac->colours();
-    const SparsityPattern& P = full;
+  // The coloured FD Jacobian of a's scaled G at c, with the conservation row, into J.
+  void fill_jacobian(Assembly& a, const double* c, SUNMatrix J) {
+    a.sys->rhs(0.0, c, a.g.data());
+    a.jac->evaluate(*a.sys, 0.0, c, a.g.data(), a.values.data());
+    jac_rhs += a.jac->colours();
+    const SparsityPattern& P = a.full;
     sunindextype* colptr = SUNSparseMatrix_IndexPointers(J);
     sunindextype* rowval = SUNSparseMatrix_IndexValues(J);
     double* v = SUNSparseMatrix_Data(J);
@@ -94,15 +112,15 @@ struct Problem {
       rowval[k] = P.row_idx[k];
       v[k] = 0.0;
     }
-    for (std::size_t k = 0; k < values.size(); ++k)
-      if (base_to_full[k] >= 0) v[base_to_full[k]] = values[k] / rate;
-    for (std::size_t j = 0; j < P.n; ++j) v[row_entry[j]] = (*w)[j] / wsum;
+    for (std::size_t k = 0; k < a.values.size(); ++k)
+      if (a.base_to_full[k] >= 0) v[a.base_to_full[k]] = a.values[k] / rate;
+    for (std::size_t j = 0; j < P.n; ++j) v[a.row_entry[j]] = (*w)[j] / wsum;
   }
 
   static int jac_cb(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector) {
     auto* self = static_cast<Problem*>(data);
     try {
-      self->fill_jacobian(N_VGetArrayPointer(u), J);
+      self->fill_jacobian(self->own, N_VGetArrayPointer(u), J);
       return 0;
     } catch (...) {
       self->saved = std::current_exception();
@@ -118,7 +136,7 @@ struct Problem {
   static int psetup_cb(N_Vector u, N_Vector, N_Vector, N_Vector, void* data) {
     auto* self = static_cast<Problem*>(data);
     try {
-      self->fill_jacobian(N_VGetArrayPointer(u), self->pmat);
+      self->fill_jacobian(*self->pre, N_VGetArrayPointer(u), self->pmat);
       ++self->prec_setups;
       return SUNLinSolSetup(self->pklu, self->pmat) == SUNLS_SUCCESS ? 0 : 1;
     } catch (...) {
@@ -142,32 +160,32 @@ struct Problem {
 
 // `full`: the base pattern with the conservation row present in every column; base_to_full maps
 // each base entry into it (-1 for the base's own conservation-row entries, which the weights replace).
-void augment_pattern(Problem& p, const SparsityPattern& base, std::size_t n) {
-  p.full.n = n;
-  p.full.col_ptr.assign(n + 1, 0);
-  p.base_to_full.resize(base.nnz());
-  p.row_entry.resize(n);
-  const long r = static_cast<long>(p.row);
+void augment_pattern(Assembly& a, const SparsityPattern& base, std::size_t n, std::size_t row) {
+  a.full.n = n;
+  a.full.col_ptr.assign(n + 1, 0);
+  a.base_to_full.resize(base.nnz());
+  a.row_entry.resize(n);
+  const long r = static_cast<long>(row);
   for (std::size_t j = 0; j < n; ++j) {
     bool placed = false;
     for (long k = base.col_ptr[j]; k < base.col_ptr[j + 1]; ++k) {
       const long i = base.row_idx[k];
       if (!placed && i >= r) {
-        if (i != r) p.full.row_idx.push_back(r);
-        p.row_entry[j] = static_cast<long>(p.full.row_idx.size()) - (i == r ? 0 : 1);
+        if (i != r) a.full.row_idx.push_back(r);
+        a.row_entry[j] = static_cast<long>(a.full.row_idx.size()) - (i == r ? 0 : 1);
         placed = true;
       }
-      p.base_to_full[static_cast<std::size_t>(k)] = static_cast<long>(p.full.row_idx.size());
-      p.full.row_idx.push_back(i);
+      a.base_to_full[static_cast<std::size_t>(k)] = static_cast<long>(a.full.row_idx.size());
+      a.full.row_idx.push_back(i);
     }
     if (!placed) {
-      p.row_entry[j] = static_cast<long>(p.full.row_idx.size());
-      p.full.row_idx.push_back(r);
+      a.row_entry[j] = static_cast<long>(a.full.row_idx.size());
+      a.full.row_idx.push_back(r);
     }
-    p.full.col_ptr[j + 1] = static_cast<long>(p.full.row_idx.size());
+    a.full.col_ptr[j + 1] = static_cast<long>(a.full.row_idx.size());
   }
   for (std::size_t k = 0; k < base.nnz(); ++k)
-    if (base.row_idx[k] == r) p.base_to_full[k] = -1;
+    if (base.row_idx[k] == r) a.base_to_full[k] = -1;
 }
 
 // Direct Newton (KLU on the coloured Jacobian) or Newton-Krylov (GMRES preconditioned by a KLU
@@ -228,11 +246,13 @@ SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights,
   p.rate = rate;
   p.row = conserved_row;
   for (double x : weights) p.wsum += x;
-  const SparsityPattern base = residual.jacobian_pattern();
-  p.jac = std::make_unique<ColouredJacobian>(base);
-  p.g.resize(n);
-  p.values.resize(base.nnz());
-  augment_pattern(p, base, n);
+  if (opt.krylov && opt.preconditioner && opt.preconditioner != &residual) {
+    if (opt.preconditioner->size() != n) throw std::logic_error("solve_steady: preconditioner of another size");
+    p.init(p.other, *opt.preconditioner, n);
+    p.pre = &p.other;
+  } else {
+    p.init(p.own, residual, n);
+  }
   SUNContext raw_ctx = nullptr;
   if (SUNContext_Create(nullptr, &raw_ctx) != 0) throw NumericalError("SUNContext_Create failed");
   ContextPtr ctx(raw_ctx);
@@ -240,7 +260,8 @@ SteadyStats solve_steady(FvSystem& residual, const std::vector<double>& weights,
   VectorPtr u(N_VNew_Serial(nn, raw_ctx)), scale(N_VNew_Serial(nn, raw_ctx));
   std::copy(c.begin(), c.end(), N_VGetArrayPointer(u.get()));
   N_VConst(1.0, scale.get());
-  MatrixPtr A(SUNSparseMatrix(nn, nn, static_cast<sunindextype>(p.full.nnz()), CSC_MAT, raw_ctx));
+  // The matrix KLU factors: the residual's Jacobian (direct Newton) or the preconditioner's.
+  MatrixPtr A(SUNSparseMatrix(nn, nn, static_cast<sunindextype>(p.pre->full.nnz()), CSC_MAT, raw_ctx));
   SolverPtr LS = sundials::klu_solver(u.get(), A.get(), raw_ctx);
   SolverPtr gmres;
   KinsolPtr mem(KINCreate(raw_ctx));

@@ -24,6 +24,10 @@ struct SteadyOptions {
   // factorisation of the coloured Jacobian, which is refreshed only every setup_every iterations.
   bool krylov = false;
   int krylov_dim = 30;       // GMRES subspace (no restarts)
+  // Newton-Krylov: the system whose coloured Jacobian's LU is the preconditioner (nullptr: the
+  // residual itself). Same size and mass weights as the residual; its pattern may be sparser (a
+  // first-order variant of a second-order scheme: far less fill, so a much cheaper LU and solves).
+  FvSystem* preconditioner = nullptr;
 };
 
 struct SteadyStats {

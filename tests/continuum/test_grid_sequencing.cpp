@@ -3,12 +3,14 @@
 // order observed on those three grids.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "continuum/continuum_case.hpp"
 #include "continuum/runner.hpp"
 #include "core/case_paths.hpp"
+#include "time/kinsol_steady.hpp"
 
 using namespace segflow;
 
@@ -96,6 +98,44 @@ TEST(GridSequencing, ExtremesReachTheNewtonPathWithoutTimeIntegration) {
     EXPECT_GE(r.c_min, -1e-12);
     EXPECT_LE(r.c_max, 1.0 + 1e-12);
   }
+}
+
+TEST(GridSequencing, FirstOrderPreconditionerReachesTheDirectRootOnASparserPattern) {
+  // The main case on 28 tubes from the 14-tube root: exact Newton against Newton-Krylov whose
+  // preconditioner is the LU of the first-order scheme's Jacobian (steady_preconditioner), fresh
+  // at every iteration. Same root to the solve's tolerance; the first-order pattern has at most
+  // 0.6x the entries of the second-order one (measured 0.50x: 5 neighbours against 9 + 1).
+  auto L = load_main({});
+  ContinuumProblem& P = *L->problem;
+  auto coarse = P.at_resolution(P.resolution() / 2);
+  NumericsOptions no_time = L->numerics;
+  no_time.t_steady = false;
+  const auto rc = run_continuum(*coarse, no_time);
+  ASSERT_TRUE(rc.newton.converged) << rc.newton.message;
+  FvSystem& G = *P.steady_system();
+  FvSystem* low = P.steady_preconditioner();
+  ASSERT_NE(low, nullptr);
+  EXPECT_LE(low->jacobian_pattern().nnz(), 0.6 * G.jacobian_pattern().nnz());
+  const auto& w = P.system().mass_weights();
+  SteadyOptions direct;
+  direct.ftol = 1e-8;  // at 1e-6 the roots differed by 1.0e-8: the bound below leaves ~100x
+  SteadyOptions krylov = direct;
+  krylov.krylov = true;
+  krylov.preconditioner = low;
+  std::vector<double> a = P.prolong(*coarse, rc.c_final.data()), b = a;
+  const SteadyStats sa = solve_steady(G, w, P.initial_mass(), P.conserved_row(), P.relaxation_rate(), a, direct);
+  const SteadyStats sb = solve_steady(G, w, P.initial_mass(), P.conserved_row(), P.relaxation_rate(), b, krylov);
+  ASSERT_TRUE(sa.converged) << sa.summary();
+  ASSERT_TRUE(sb.converged) << sb.summary();
+  double diff = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff = std::max(diff, std::abs(a[i] - b[i]));
+  EXPECT_LT(diff, 1e-8) << sa.summary() << "\n" << sb.summary();
+  std::printf("roots differ by %.2g\n%s\n%s\n", diff, sa.summary().c_str(), sb.summary().c_str());
+  EXPECT_EQ(sb.jac_evals, sb.iters) << sb.summary();  // setup_every 1: one first-order LU per iteration
+  EXPECT_GT(sb.krylov_iters, sb.iters) << sb.summary();
+  // The default run takes this path on its case grid.
+  const auto r = run_continuum(P, L->numerics);
+  EXPECT_NE(r.grids.back().how.find("Newton-Krylov (first-order preconditioner)"), std::string::npos) << r.path;
 }
 
 TEST(GridSequencing, ContinuationFromANeighbourGivesTheIndependentRoot) {

@@ -5,3 +5,7 @@ target_link_libraries(speed_accuracy_shear_cell PRIVATE segflow::all)
 # Fill-reducing orderings of the tumbler's Newton matrix (KLU directly; METIS through CHOLMOD).
 add_executable(ordering_tumbler ordering_tumbler.cpp)
 target_link_libraries(ordering_tumbler PRIVATE segflow::all)
+find_library(UMFPACK_LIBRARY umfpack)
+if(UMFPACK_LIBRARY)  # UMFPACK against KLU on the same matrices (validation/tumbler/NOTES.md, session 8)
+  target_link_libraries(ordering_tumbler PRIVATE ${UMFPACK_LIBRARY})
+endif()

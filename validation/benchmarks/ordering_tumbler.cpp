@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <klu.h>
+#include <umfpack.h>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,47 @@ void measure(Csc& A, int ordering, const char* name, int repeats) {
   klu_l_free_symbolic(&sym, &common);
 }
 
+// UMFPACK (multifrontal, BLAS-3 on the frontal matrices) with the given ordering: one numeric
+// factorisation (symbolic reused) and one solve without iterative refinement, per repeat.
+void measure_umfpack(Csc& A, int ordering, const char* name, int repeats) {
+  double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
+  umfpack_dl_defaults(control);
+  control[UMFPACK_ORDERING] = ordering;
+  control[UMFPACK_IRSTEP] = 0;
+  void* sym = nullptr;
+  const auto ta = std::chrono::steady_clock::now();
+  if (umfpack_dl_symbolic(A.n, A.n, A.p.data(), A.i.data(), A.x.data(), &sym, control, info) != UMFPACK_OK) {
+    std::printf("  %-7s symbolic failed\n", name);
+    return;
+  }
+  const double analyse_ms = ms_since(ta);
+  std::vector<double> factor, solve, b(static_cast<std::size_t>(A.n)), x(b.size());
+  std::vector<long> wi(b.size());
+  std::vector<double> wx(5 * b.size());
+  double lnz = 0;
+  for (int r = 0; r < repeats; ++r) {
+    void* num = nullptr;
+    auto t0 = std::chrono::steady_clock::now();
+    const int st = umfpack_dl_numeric(A.p.data(), A.i.data(), A.x.data(), sym, &num, control, info);
+    factor.push_back(ms_since(t0));
+    if (st != UMFPACK_OK) {
+      std::printf("  %-7s numeric failed (%d)\n", name, st);
+      umfpack_dl_free_symbolic(&sym);
+      return;
+    }
+    lnz = info[UMFPACK_LNZ] + info[UMFPACK_UNZ];
+    std::fill(b.begin(), b.end(), 1.0);
+    t0 = std::chrono::steady_clock::now();
+    umfpack_dl_wsolve(UMFPACK_A, A.p.data(), A.i.data(), A.x.data(), x.data(), b.data(), num, control, info, wi.data(),
+                      wx.data());
+    solve.push_back(ms_since(t0));
+    umfpack_dl_free_numeric(&num);
+  }
+  std::printf("  %-7s nnz(L+U) %9ld  analyse %8.2f ms  factor   %s ms  solve %s ms\n", name, static_cast<long>(lnz),
+              analyse_ms, mmm(factor).c_str(), mmm(solve).c_str());
+  umfpack_dl_free_symbolic(&sym);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -113,7 +155,25 @@ int main(int argc, char** argv) {
     Csc A = newton_matrix(*L->problem);
     std::printf("cells_across %d: %ld unknowns, nnz(A) %zu\n", M, A.n, A.i.size());
     const char* names[] = {"AMD", "COLAMD", "METIS"};
-    for (int o = 0; o < 3; ++o) measure(A, o, names[o], repeats);
+    for (int o = 0; o < 3; ++o)
+      if (o != 1 || A.n < 20000) measure(A, o, names[o], repeats);  // COLAMD's fill at 224 tubes exhausts memory
+    measure_umfpack(A, UMFPACK_ORDERING_AMD, "U-AMD", repeats);
+    measure_umfpack(A, UMFPACK_ORDERING_METIS, "U-METIS", repeats);
+    if (L->problem->set_low_order(true)) {  // the first-order scheme's Jacobian, its zeros dropped
+      Csc B = newton_matrix(*L->problem);
+      L->problem->set_low_order(false);
+      Csc C;
+      C.n = B.n;
+      C.p.push_back(0);
+      for (long j = 0; j < B.n; ++j) {
+        for (long k = B.p[j]; k < B.p[j + 1]; ++k)
+          if (B.x[k] != 0.0 || B.i[k] == j) C.i.push_back(B.i[k]), C.x.push_back(B.x[k]);
+        C.p.push_back(static_cast<long>(C.i.size()));
+      }
+      std::printf(" first order: nnz(A) %zu\n", C.i.size());
+      measure(C, 2, "METIS", repeats);
+      measure_umfpack(C, UMFPACK_ORDERING_METIS, "U-METIS", repeats);
+    }
   }
   return 0;
 }
