@@ -1,4 +1,4 @@
-// `segflow sweep --case C --vary key=a:b:n [--vary key2=...]`: scale-up and sensitivity studies,
+// `segflow sweep --case C --vary key=a:b:n [--vary key2=... ...]`: scale-up and sensitivity studies,
 // on threads, or over MPI ranks when started by mpirun (src/parallel/mpi_sweep.hpp).
 #include <filesystem>
 #include <iostream>
@@ -20,7 +20,10 @@ int jobs = 2;
 CLI::Option* jobs_opt = nullptr;
 bool quiet = false, no_plots = false, scale_boxes = false;
 
-// One curve of IS (steady or period mean) against the first key per value of the second key.
+// At most this many keys: RPM x fill x baffle length needs three; a fourth still plots legibly.
+constexpr std::size_t kMaxAxes = 4;
+
+// One curve of IS (steady or period mean) against the first key per combination of the others.
 void write_plot(const parallel::SweepTable& t, const std::string& path) {
   const auto& axes = t.axes;
   std::map<std::string, PlotSeries> curves;
@@ -28,8 +31,9 @@ void write_plot(const parallel::SweepTable& t, const std::string& path) {
   for (std::size_t k = 0; k < t.ok.size(); ++k) {
     if (!t.ok[k]) continue;
     const auto v = t.values(k);
-    const std::string label =
-        axes.size() > 1 ? axes[1].key + " = " + v[1] : (scale.empty() ? key : key + ", " + scale + " scale-up");
+    std::string label;
+    for (std::size_t ax = 1; ax < axes.size(); ++ax) label += (ax > 1 ? ", " : "") + axes[ax].key + " = " + v[ax];
+    if (axes.size() == 1) label = scale.empty() ? key : key + ", " + scale + " scale-up";
     auto& c = curves[label];
     c.label = label;
     c.x.push_back(std::stod(v[0]));
@@ -54,7 +58,9 @@ int sweep() {
   if (!model.empty()) base.push_back({"closure.model", model});
   std::vector<SweepAxis> axes;
   for (const auto& v : varies) axes.push_back(parse_sweep_axis(v));
-  if (axes.empty() || axes.size() > 2) throw InputError("segflow sweep: give one or two --vary options");
+  if (axes.empty() || axes.size() > kMaxAxes)
+    throw InputError("segflow sweep: give one to " + std::to_string(kMaxAxes) + " --vary options, got " +
+                     std::to_string(axes.size()));
   if (out.empty()) out = std::filesystem::path(path).stem().string() + "_sweep.csv";
   const auto dir = std::filesystem::absolute(out).parent_path();
   if (!std::filesystem::is_directory(dir)) throw InputError("output directory '" + dir.string() + "' does not exist");
@@ -73,11 +79,11 @@ int sweep() {
   return t.failed ? 3 : 0;
 }
 
-const Commands::Registration reg({"sweep", "run a case over a grid of one or two keys (e.g. RPM x fill) and tabulate steady (or period-mean) IS",
+const Commands::Registration reg({"sweep", "run a case over a grid of one to four keys (e.g. RPM x fill x baffle length) and tabulate steady (or period-mean) IS",
                                   [](CLI::App& sub) -> std::function<int()> {
                                     sub.add_option("--case", case_name, "case NAME or PATH")->required();
                                     sub.add_option("--model", model, "closure (overrides closure.model)");
-                                    sub.add_option("--vary", varies, "key=from:to:n[:log] or key=v1,v2,... (one or two)")
+                                    sub.add_option("--vary", varies, "key=from:to:n[:log] or key=v1,v2,... (one to four; the last varies fastest)")
                                         ->required()->take_all();
                                     sub.add_option("--set", sets, "fixed override: table.key=value")->take_all();
                                     sub.add_option("--scale", scale,

@@ -1,5 +1,5 @@
-// Parameter sweeps for scale-up studies: run one case over a grid of values of one or two keys
-// (e.g. geometry.rpm x geometry.fill for a drum) and tabulate the steady IS of each run.
+// Parameter sweeps for scale-up studies: run one case over a grid of values of one or more keys
+// (e.g. flow.rpm x geometry.fill for a drum) and tabulate the steady IS of each run.
 #pragma once
 #include <cmath>
 #include <string>

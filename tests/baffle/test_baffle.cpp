@@ -294,3 +294,53 @@ TEST(BaffledTumbler, SweepLabelsThePeriodMeanIS) {
   EXPECT_NE(steady_csv.find(",IS_steady,IS_steady_normalized,IS_steady_std,t_steady_s,steady_reached,"), std::string::npos);
   EXPECT_EQ(steady_csv.find("period"), std::string::npos);
 }
+
+// The process engineer's map, RPM x fill x baffle length, is one `segflow sweep` with three keys:
+// each row of the three-key sweep is the point of a one-key sweep with the other two keys set,
+// to the printed digits (the same computation), and more keys than the limit exit 2.
+class BaffledSweepCli : public test::TempDirTest {};
+
+TEST_F(BaffledSweepCli, ThreeKeysMapRpmFillAndBaffleLength) {
+  write("b.toml", kBase);
+  const std::string grid = " --set numerics.cells_across=6 --quiet --no-plots";
+  const auto three = test::run_segflow("sweep --case b.toml --vary flow.rpm=8,16 --vary geometry.fill=0.45"
+                                       " --vary geometry.baffle_length=0.3,0.8 --out three.csv" + grid, dir_);
+  ASSERT_EQ(three.status, 0) << three.output;
+  const auto one = test::run_segflow("sweep --case b.toml --set flow.rpm=16 --set geometry.fill=0.45"
+                                     " --vary geometry.baffle_length=0.3,0.8 --out one.csv" + grid, dir_);
+  ASSERT_EQ(one.status, 0) << one.output;
+  auto rows_of = [&](const std::string& name) {
+    std::vector<std::vector<std::string>> rows;
+    std::ifstream in(dir_ / name);
+    for (std::string line, cell; std::getline(in, line);) {
+      rows.emplace_back();
+      std::istringstream cells(line);
+      while (std::getline(cells, cell, ',')) rows.back().push_back(cell);
+    }
+    return rows;
+  };
+  const auto t = rows_of("three.csv"), o = rows_of("one.csv");
+  ASSERT_EQ(t.size(), 5u);  // header + 2 x 1 x 2 points, the last key fastest
+  ASSERT_EQ(o.size(), 3u);
+  EXPECT_EQ(t[0][0], "flow.rpm");
+  EXPECT_EQ(t[0][1], "geometry.fill");
+  EXPECT_EQ(t[0][2], "geometry.baffle_length");
+  const auto col_t = std::find(t[0].begin(), t[0].end(), "IS_period_mean") - t[0].begin();
+  const auto col_o = std::find(o[0].begin(), o[0].end(), "IS_period_mean") - o[0].begin();
+  ASSERT_LT(col_t, static_cast<long>(t[0].size()));
+  ASSERT_LT(col_o, static_cast<long>(o[0].size()));
+  const std::vector<std::array<std::string, 3>> expect = {
+      {"8", "0.45", "0.3"}, {"8", "0.45", "0.8"}, {"16", "0.45", "0.3"}, {"16", "0.45", "0.8"}};
+  for (std::size_t r = 0; r < expect.size(); ++r)
+    for (std::size_t a = 0; a < 3; ++a) EXPECT_EQ(t[r + 1][a], expect[r][a]) << "row " << r + 1;
+  EXPECT_EQ(t[3][col_t], o[1][col_o]);  // rpm 16, baffle 0.3
+  EXPECT_EQ(t[4][col_t], o[2][col_o]);  // rpm 16, baffle 0.8
+  EXPECT_NE(t[3][col_t], t[4][col_t]);  // the baffle length reached the run
+
+  const auto five = test::run_segflow("sweep --case b.toml --vary flow.rpm=8 --vary geometry.fill=0.45"
+                                      " --vary geometry.baffle_length=0.3 --vary flow.shear_rate=17"
+                                      " --vary flow.dynamic_angle=29.9 --out five.csv" + grid, dir_);
+  EXPECT_EQ(five.status, 2) << five.output;
+  EXPECT_NE(five.output.find("one to 4 --vary options, got 5"), std::string::npos) << five.output;
+  EXPECT_FALSE(fs::exists(dir_ / "five.csv"));
+}
