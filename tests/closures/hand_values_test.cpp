@@ -143,6 +143,13 @@ HAND_COMPUTED_TEST(RheologySize, "rheology-size") {
     if (r == 0.99) EXPECT_REL(w, 0.1458273557);
   }
   EXPECT_NEAR(previous, 1.442633886e-5, 1e-7 * 1.442633886e-5);  // round-off in 1 - r: ~1e-10
+  // The I-saturation A -> A / (1 + A_I I) (session 8), A_I = 13 on the thesis set: I = 0.25:
+  // 6.903029525 / 4.25 = 1.624242241 m/s; I = 1: 2.489396726 / 14 = 0.1778140519 m/s.
+  ParamValues sat;
+  sat.set("A_I", 13.0);
+  ClosureUnderTest s13("rheology-size", size_mixture(), sat);
+  EXPECT_REL(s13.w_s(state(0.5, 10, 78, 0.25)), 1.624242241);
+  EXPECT_REL(s13.w_s(state(0.5, 10, 78, 1.0)), 0.1778140519);
 }
 
 HAND_COMPUTED_TEST(RheologyWet, "rheology-wet") {
