@@ -44,17 +44,15 @@ inline double seconds_since(Clock::time_point t0) {
 // Rotates the stored tangential force into the plane normal to n, keeping its magnitude. The
 // plane turns by a tiny angle per step, so the rescale sqrt(|f|^2/|f_t|^2) = (1 - q)^{-1/2},
 // q = (f.n)^2/|f|^2, is taken from its series (error < q^3 ~ 1e-18) unless q is large.
-// m2 = |ft|^2 and fn = ft.n, computed by the caller (a pair loop computes them a pass earlier).
-inline void rotate_into_plane(Vec3& ft, const Vec3& n, double m2, double fn) {
+inline void rotate_into_plane(Vec3& ft, const Vec3& n) {
+  const double m2 = dot(ft, ft);
   if (!(m2 > 0.0)) return;
+  const double fn = dot(ft, n);
   ft -= fn * n;
   const double q = fn * fn / m2;
   if (q < 1e-6) ft *= 1.0 + q * (0.5 + 0.375 * q);
   else if (q < 1.0) ft *= 1.0 / std::sqrt(1.0 - q);
   else ft = {};
-}
-inline void rotate_into_plane(Vec3& ft, const Vec3& n) {
-  rotate_into_plane(ft, n, dot(ft, ft), dot(ft, n));
 }
 
 // Per-axis period of the box, hoisted out of the pair loop (the same arithmetic as min_image).
@@ -341,19 +339,17 @@ class PairKernel final : public ForceKernel {
   }
 
   // The forces of the m touching pairs of a block (pass 3 of dry_block) for the incremental-spring
-  // tangential law, in three passes: (3a) kinematics and normal force; (3b) the spring rotated
-  // into the contact plane and advanced; (3c) the Coulomb cap and the stores. The rotation's
-  // division and the cap's sqrt and division then overlap across pairs instead of extending one
-  // long chain per pair. The arithmetic is that of dry_contact(), in the same order, so the bits
-  // are the same.
+  // tangential law, in two passes: (3a) kinematics, normal force and the spring rotated and
+  // advanced; (3b) the Coulomb cap and the stores. The cap's sqrt and division then overlap
+  // across pairs instead of extending one long chain per pair. The arithmetic is that of
+  // dry_contact(), in the same order, so the bits are the same.
   template <bool kSerial>
   void split_forces(const kernel_detail::View& v, const Engine& e, const std::uint32_t* idx,
                     std::size_t m, const double* nx, const double* ny, const double* nz,
                     const double* alp, const double* reff, double hist_dt, Vec3* acc_f,
                     Vec3* acc_c) const {
-    double sx[kBlock], sy[kBlock], sz[kBlock], s2[kBlock], sn[kBlock];  // spring, |s|^2, s.n
-    double fn[kBlock], ca[kBlock], eta[kBlock];                          // normal force, contact radius
-    double tx[kBlock], ty[kBlock], tz[kBlock];                           // tangential velocity
+    double sx[kBlock], sy[kBlock], sz[kBlock], fn[kBlock], eta[kBlock];
+    double tx[kBlock], ty[kBlock], tz[kBlock];
     const PairMaterial* pms[kBlock];
     for (std::size_t q = 0; q < m; ++q) {
       const std::uint32_t k = idx[q];
@@ -373,28 +369,14 @@ class PairKernel final : public ForceKernel {
         continue;
       }
       const NormalForce nf = normal_.force(pm, {reff[q], alp[q], vn, e.reduced_mass(i, j)}, v.nh[k]);
-      const Vec3 spring = v.ft[k];
+      Vec3 spring = v.ft[k];
+      kernel_detail::rotate_into_plane(spring, n);
+      tangential_.advance(pm, nf, vt, hist_dt, spring);
       sx[q] = spring.x;
       sy[q] = spring.y;
       sz[q] = spring.z;
-      s2[q] = dot(spring, spring);
-      sn[q] = dot(spring, n);
       fn[q] = nf.fn;
-      ca[q] = nf.a;
       eta[q] = nf.eta_t;
-    }
-    for (std::size_t q = 0; q < m; ++q) {
-      if (eta[q] != eta[q]) continue;
-      Vec3 spring{sx[q], sy[q], sz[q]};
-      kernel_detail::rotate_into_plane(spring, {nx[q], ny[q], nz[q]}, s2[q], sn[q]);
-      NormalForce nf;
-      nf.fn = fn[q];
-      nf.a = ca[q];
-      nf.eta_t = eta[q];
-      tangential_.advance(*pms[q], nf, {tx[q], ty[q], tz[q]}, hist_dt, spring);
-      sx[q] = spring.x;
-      sy[q] = spring.y;
-      sz[q] = spring.z;
     }
     for (std::size_t q = 0; q < m; ++q) {
       const std::uint32_t k = idx[q];
