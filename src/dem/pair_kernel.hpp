@@ -98,6 +98,19 @@ struct View {
   Vec3 *pf, *pc;
 };
 
+// The pair's material, and the relative motion at its contact along the unit normal n (from i
+// towards j): the approach speed vn and the tangential velocity vt of i relative to j.
+struct ContactMotion {
+  const PairMaterial* pm;
+  double vn;
+  Vec3 vt;
+};
+inline ContactMotion contact_motion(const View& v, std::uint32_t i, std::uint32_t j, const Vec3& n) {
+  const Vec3 vrel = v.v[i] - v.v[j] + cross(v.r[i] * v.w[i] + v.r[j] * v.w[j], n);
+  const double vn = dot(vrel, n);
+  return {&v.pair_mat[v.mat[i] * v.nmat + v.mat[j]], vn, vrel - vn * n};
+}
+
 }  // namespace kernel_detail
 
 template <class NL, class TL>
@@ -306,15 +319,11 @@ class PairKernel final : public ForceKernel {
       for (std::size_t q = 0; q < m; ++q) {
         const std::uint32_t k = idx[q];
         const std::uint32_t i = v.pi[k], j = v.pj[k];
-        const double ri = v.r[i], rj = v.r[j];
         const Vec3 n{dx[q], dy[q], dz[q]};
-        const PairMaterial& pm = v.pair_mat[v.mat[i] * v.nmat + v.mat[j]];
-        const Vec3 vrel = v.v[i] - v.v[j] + cross(ri * v.w[i] + rj * v.w[j], n);
-        const double vn = dot(vrel, n);
-        const Vec3 vt = vrel - vn * n;
+        const auto [pm, vn, vt] = kernel_detail::contact_motion(v, i, j, n);
         std::uint8_t flags = v.flags[k];
         Vec3 F, Ft;
-        dry_contact(pm, false, {reff[q], alp[q], vn, e.reduced_mass(i, j)}, n, vt, hist_dt, v.ft[k],
+        dry_contact(*pm, false, {reff[q], alp[q], vn, e.reduced_mass(i, j)}, n, vt, hist_dt, v.ft[k],
                     v.nh[k], flags, F, Ft);
         store_pair<kSerial>(v, k, n, F, Ft, flags, acc_f, acc_c);
       }
@@ -354,13 +363,10 @@ class PairKernel final : public ForceKernel {
     for (std::size_t q = 0; q < m; ++q) {
       const std::uint32_t k = idx[q];
       const std::uint32_t i = v.pi[k], j = v.pj[k];
-      const double ri = v.r[i], rj = v.r[j];
       const Vec3 n{nx[q], ny[q], nz[q]};
-      const PairMaterial& pm = v.pair_mat[v.mat[i] * v.nmat + v.mat[j]];
-      const Vec3 vrel = v.v[i] - v.v[j] + cross(ri * v.w[i] + rj * v.w[j], n);
-      const double vn = dot(vrel, n);
-      const Vec3 vt = vrel - vn * n;
-      pms[q] = &pm;
+      const auto [pmp, vn, vt] = kernel_detail::contact_motion(v, i, j, n);
+      const PairMaterial& pm = *pmp;
+      pms[q] = pmp;
       tx[q] = vt.x;
       ty[q] = vt.y;
       tz[q] = vt.z;
@@ -420,17 +426,14 @@ class PairKernel final : public ForceKernel {
       if (flags) clear_slot(v, k);
       return false;
     }
-    const PairMaterial& pm = v.pair_mat[v.mat[i] * v.nmat + v.mat[j]];
     const double dist = std::sqrt(dist2);
     const Vec3 n = d * (1.0 / dist);
     const double alpha = rs - dist;
     const double R_eff = ri * rj / rs;
-    const Vec3 vrel = v.v[i] - v.v[j] + cross(ri * v.w[i] + rj * v.w[j], n);
-    const double vn = dot(vrel, n);
-    const Vec3 vt = vrel - vn * n;
+    const auto [pmp, vn, vt] = kernel_detail::contact_motion(v, i, j, n);
     Vec3 Ft;
     F = {};
-    dry_contact(pm, v.bridge != nullptr, {R_eff, alpha, vn, e.reduced_mass(i, j)}, n, vt, hist_dt,
+    dry_contact(*pmp, v.bridge != nullptr, {R_eff, alpha, vn, e.reduced_mass(i, j)}, n, vt, hist_dt,
                 v.ft[k], v.nh[k], flags, F, Ft);
     if (v.bridge && (flags & ContactHistory::kBridge)) {
       const double S = -alpha;
