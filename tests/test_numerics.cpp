@@ -12,6 +12,7 @@
 #include "time/delay_spectrum.hpp"
 #include "time/kinsol_steady.hpp"
 #include "time/klu_ordering.hpp"
+#include "steady_pair.hpp"
 
 using namespace segflow;
 
@@ -185,19 +186,16 @@ TEST(KinsolSteady, NewtonKrylovWithAStaleLuReachesTheDirectRoot) {
   auto L = fixture::shear_case(1e-3, 6.75e-6, 200, 0.3);
   ContinuumProblem& P = *L->problem;
   FvSystem& G = *P.steady_system();
-  const auto& w = P.system().mass_weights();
   SteadyOptions direct;
   direct.ftol = 1e-10;
   SteadyOptions krylov = direct;
   krylov.krylov = true;
   krylov.setup_every = 10;
-  std::vector<double> a = P.initial_state(), b = a;
-  const SteadyStats sa = solve_steady(G, w, P.initial_mass(), P.conserved_row(), P.relaxation_rate(), a, direct);
-  const SteadyStats sb = solve_steady(G, w, P.initial_mass(), P.conserved_row(), P.relaxation_rate(), b, krylov);
+  const auto pair = test::solve_steady_pair(P, G, P.initial_state(), direct, krylov);
+  const SteadyStats &sa = pair.a, &sb = pair.b;
   ASSERT_TRUE(sa.converged) << sa.summary();
   ASSERT_TRUE(sb.converged) << sb.summary();
-  double diff = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) diff = std::max(diff, std::abs(a[i] - b[i]));
+  const double diff = pair.root_distance;
   EXPECT_LT(diff, 1e-8) << sa.summary() << "\n" << sb.summary();
   EXPECT_LE(sb.jac_evals, (sb.iters + 9) / 10) << sb.summary();
   EXPECT_GT(sb.krylov_iters, 0) << sb.summary();

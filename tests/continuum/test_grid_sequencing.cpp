@@ -11,6 +11,7 @@
 #include "continuum/runner.hpp"
 #include "core/case_paths.hpp"
 #include "time/kinsol_steady.hpp"
+#include "../steady_pair.hpp"
 
 using namespace segflow;
 
@@ -116,19 +117,16 @@ TEST(GridSequencing, FirstOrderPreconditionerReachesTheDirectRootOnASparserPatte
   FvSystem* low = P.steady_preconditioner();
   ASSERT_NE(low, nullptr);
   EXPECT_LE(low->jacobian_pattern().nnz(), 0.6 * G.jacobian_pattern().nnz());
-  const auto& w = P.system().mass_weights();
   SteadyOptions direct;
   direct.ftol = 1e-8;  // at 1e-6 the roots differed by 1.0e-8: the bound below leaves ~100x
   SteadyOptions krylov = direct;
   krylov.krylov = true;
   krylov.preconditioner = low;
-  std::vector<double> a = P.prolong(*coarse, rc.c_final.data()), b = a;
-  const SteadyStats sa = solve_steady(G, w, P.initial_mass(), P.conserved_row(), P.relaxation_rate(), a, direct);
-  const SteadyStats sb = solve_steady(G, w, P.initial_mass(), P.conserved_row(), P.relaxation_rate(), b, krylov);
+  const auto pair = test::solve_steady_pair(P, G, P.prolong(*coarse, rc.c_final.data()), direct, krylov);
+  const SteadyStats &sa = pair.a, &sb = pair.b;
   ASSERT_TRUE(sa.converged) << sa.summary();
   ASSERT_TRUE(sb.converged) << sb.summary();
-  double diff = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) diff = std::max(diff, std::abs(a[i] - b[i]));
+  const double diff = pair.root_distance;
   EXPECT_LT(diff, 1e-8) << sa.summary() << "\n" << sb.summary();
   std::printf("roots differ by %.2g\n%s\n%s\n", diff, sa.summary().c_str(), sb.summary().c_str());
   EXPECT_EQ(sb.jac_evals, sb.iters) << sb.summary();  // setup_every 1: one first-order LU per iteration
