@@ -56,7 +56,12 @@ void StreamtubeGrid::build_bands() {
   }
 }
 
-double StreamtubeGrid::delta(double xi) const { return delta0_ * std::sqrt(std::max(0.0, 1.0 - xi * xi)); }
+double StreamtubeGrid::delta(double xi) const {
+  const double w = std::sqrt(std::max(0.0, 1.0 - xi * xi));
+  // Where balanced-depth is capped it is the ellipse, computed as below (mass-consistent bit for bit).
+  if (ex_.kind() == LayerExchange::BalancedDepth && w > ex_.w_cap()) return sec_.L * ex_.depth(xi);
+  return delta0_ * w;
+}
 
 double StreamtubeGrid::stream_s(double xi, double y) const {
   if (!ex_.thin()) {
@@ -86,7 +91,10 @@ double StreamtubeGrid::interface_radius(double xi) const { return std::hypot(sec
 
 double StreamtubeGrid::half_angle(double xi) const { return std::atan2(sec_.L * xi, delta(xi) + sec_.h); }
 
-double StreamtubeGrid::core_radius() const { return sec_.h + delta0_ < 0.0 ? -(sec_.h + delta0_) : 0.0; }
+double StreamtubeGrid::core_radius() const {
+  const double d0 = delta(0.0);  // delta0 but for balanced-depth
+  return sec_.h + d0 < 0.0 ? -(sec_.h + d0) : 0.0;
+}
 
 double StreamtubeGrid::orbit_radius(double x, double y) const {
   if (std::abs(x) < sec_.L) {

@@ -27,7 +27,8 @@
 // The layer-bed exchange (continuum/layer_exchange.hpp) generalises 1 - xi^2 to s_b(xi): tube t
 // is bounded by s_t = s_b(1 - t/M) and y = -delta + delta sqrt(1 - s/s_b(xi)); the thin-layer
 // exchange keeps the closed forms above (bit for bit), the mass-consistent one integrates the
-// cell areas numerically.
+// cell areas numerically. balanced-depth also changes the depth delta(xi) (LayerExchange::depth),
+// through delta() everywhere; delta0() stays the thin-layer L sqrt(omega/gamma_dot).
 #pragma once
 #include <cstddef>
 #include <vector>

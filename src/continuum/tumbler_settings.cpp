@@ -54,11 +54,14 @@ void declare_tumbler_keys(Schema& s) {
   s.add(real_key("flow.mu_slope", "-", 0.281, 0.0, 10.0,
                  "d mu / d I of the layer (mu-of-I); default: segflow's DEM shear cell, mu_core against I over the 7 "
                  "confined runs of validation/fit/dem (I = 0.06-0.64), validation/matrix/NOTES.md"));
-  s.add(string_key("flow.layer_exchange", std::string("mass-consistent"), {"thin-layer", "mass-consistent"},
+  s.add(string_key("flow.layer_exchange", std::string("mass-consistent"), {"thin-layer", "mass-consistent", "balanced-depth"},
                    "layer-bed exchange (physics.md §8 D2, continuum/layer_exchange.hpp; default: the one the DEM regression matrix "
                    "favours, validation/matrix/NOTES.md): thin-layer = KMO omega x through "
                    "y = -delta, one shear rate; mass-consistent = the layer's bottom stream function equals the bed's "
-                   "solid-body one, shear rate gamma_dot s_b/(1 - xi^2) along the layer, bed bands of geometric area"));
+                   "solid-body one, shear rate gamma_dot s_b/(1 - xi^2) along the layer, bed bands of geometric area; "
+                   "balanced-depth = the same bottom stream function at the layer's own shear rate, the depth from "
+                   "gamma_dot delta^2/2 = -psi_b (inside the drum at every fill; capped by the thin-layer ellipse, "
+                   "i.e. mass-consistent, where fill > 1/2 makes it deeper)"));
   s.add(real_key("flow.packing_fraction", "-", 0.55, 0.3, 0.74, "solid fraction for the lithostatic layer pressure"));
   s.add(int_key("numerics.cells_along", std::nullopt, 4, 100000,
                 "layer columns along the surface (equal widths in xi = x/L); a multiple of 2 x cells_across, so that every "

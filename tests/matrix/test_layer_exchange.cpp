@@ -97,3 +97,112 @@ TEST(LayerExchange, ALayerLeavingTheDrumInsideTheLastTubeIsRefused) {
   // Low fill and a thick layer: s_b turns negative at |xi| < 1 - 1/M.
   EXPECT_THROW(grid(0.15, LayerExchange::MassConsistent, 28, 0.012), std::invalid_argument);
 }
+
+// ---- balanced-depth (session 9): the D2 bottom stream function at the layer's own shear rate,
+// the depth from the balance gamma_dot delta^2 / 2 = -psi_b (layer_exchange.hpp).
+namespace {
+
+// Simpson on [0, 1] in w = sqrt(1 - xi^2)-free form: integral of depth(xi) dxi over (-1, 1) with
+// xi = sin(t), the closed-form root evaluated here, independently of the grid's quadrature.
+double balanced_area_by_hand(const StreamtubeGrid& g) {
+  const double L = g.section().L, h = g.section().h, a = g.delta0() / L, eta = h / L, k = 1.0 / (a * a) + 1.0;
+  const double wc = eta < 0.0 ? -2.0 * eta / a : 0.0;
+  auto depth = [&](double w) { return w <= wc ? a * w : (-eta + std::sqrt(eta * eta + k * w * w)) / k; };
+  const int n = 20000;  // even
+  double s = 0.0;
+  for (int m = 0; m <= n; ++m) {
+    const double t = -0.5 * M_PI + M_PI * m / n, w = std::cos(t);
+    s += (m == 0 || m == n ? 1.0 : (m % 2 ? 4.0 : 2.0)) * depth(w) * std::cos(t);
+  }
+  return s * (M_PI / n) / 3.0 * L * L;
+}
+
+}  // namespace
+
+TEST(LayerExchange, BalancedDepthNameRoundTrips) {
+  EXPECT_EQ(LayerExchange::parse("balanced-depth"), LayerExchange::BalancedDepth);
+  EXPECT_STREQ(LayerExchange::name(LayerExchange::BalancedDepth), "balanced-depth");
+  EXPECT_THROW(LayerExchange::parse("balanced"), std::invalid_argument);
+}
+
+TEST(LayerExchange, BalancedDepthHoldsTheBalanceInsideTheDrumAtLowFill) {
+  // Fill 0.2-0.35 with a thick layer (delta0 = 10-12 mm in R = 30 mm: the matrix's low-fill points),
+  // where mass-consistent leaves the drum (the last case is the one it refuses above).
+  for (double fill : {0.2, 0.3, 0.35})
+    for (double delta0 : {0.010, 0.012}) {
+      const auto g = grid(fill, LayerExchange::BalancedDepth, 28, delta0);
+      const DrumSection& sec = g.section();
+      const double gdot = kOmega * sec.L * sec.L / (delta0 * delta0);
+      for (double xi : {0.0, 0.3, 0.6, 0.9, 0.99, 0.9999}) {
+        const double x = xi * sec.L, dl = g.delta(xi);
+        const double psi_b = 0.5 * kOmega * (x * x + (dl + sec.h) * (dl + sec.h) - sec.R * sec.R);
+        // The balance, relative to omega L^2.
+        EXPECT_NEAR(0.5 * gdot * dl * dl, -psi_b, 1e-14 * kOmega * sec.L * sec.L) << fill << " " << xi;
+        // Strictly inside the drum: above the wall at the same x.
+        EXPECT_LT(dl, std::sqrt(sec.R * sec.R - x * x) - sec.h) << fill << " " << xi;
+        EXPECT_EQ(g.shear_factor(xi), 1.0);
+        if (xi >= 0.3) EXPECT_NEAR(g.exchange().xi_of(g.exchange().s_bottom(xi)), xi, 1e-12) << fill << " " << xi;
+      }
+      EXPECT_EQ(g.delta(1.0), 0.0);
+      EXPECT_LT(g.delta(0.0), delta0);  // thinner than the thin-layer ellipse for fill <= 1/2
+      const auto d = test::worst_divergence(g);
+      EXPECT_LE(d.worst, 1e-15) << "fill " << fill << " cell (" << d.i << ", " << d.j << ")";
+      double area = 0.0;
+      for (double m : g.cell_measure()) {
+        ASSERT_GT(m, 0.0);
+        area += m * sec.L;
+      }
+      const double exact = balanced_area_by_hand(g);
+      EXPECT_NEAR(area, exact, 1e-6 * exact) << "fill " << fill;
+      // Bands: the bed's solid-body flux, and the delay line's volume is the geometric one.
+      for (std::size_t k = 0; k < g.bands(); ++k) {
+        const double r0 = g.band_edge_radius()[k], r1 = g.band_edge_radius()[k + 1];
+        EXPECT_NEAR(g.band_flux()[k], 0.5 * kOmega * std::abs(r1 * r1 - r0 * r0) / sec.L, 1e-12 * kOmega * sec.L);
+      }
+      const double e = model_area(g) / sec.area() - 1.0;
+      std::printf("balanced-depth fill %.2f delta0 %.3f: delta(0) %.5f m, model/geometric - 1 = %.3e\n", fill, delta0,
+                  g.delta(0.0), e);
+      EXPECT_LT(std::abs(e), 5e-4) << "fill " << fill;
+    }
+}
+
+TEST(LayerExchange, BalancedDepthAtHalfFillIsTheEllipseOfOmegaOverGammaDotPlusOmega) {
+  // eta = 0: (gamma_dot + omega) delta^2 = omega (L^2 - x^2).
+  const auto g = grid(0.5, LayerExchange::BalancedDepth);
+  const double L = g.section().L, gdot = kOmega * L * L / (g.delta0() * g.delta0());
+  ASSERT_LT(std::abs(g.section().h), 1e-12 * L);
+  for (double xi : {0.0, 0.4, 0.8})
+    EXPECT_NEAR(g.delta(xi), L * std::sqrt(kOmega / (gdot + kOmega) * (1.0 - xi * xi)), 1e-12 * L) << xi;
+}
+
+TEST(LayerExchange, BalancedDepthIsMassConsistentWhereTheCapHolds) {
+  // Fill 0.65 (eta = -0.24, a = 0.24): -2 eta / a > 1, capped everywhere: mass-consistent bit for bit.
+  {
+    const auto b = grid(0.65, LayerExchange::BalancedDepth), m = grid(0.65, LayerExchange::MassConsistent);
+    ASSERT_GT(b.exchange().w_cap(), 1.0);
+    EXPECT_EQ(b.cell_measure(), m.cell_measure());
+    EXPECT_EQ(b.face_flux(), m.face_flux());
+    EXPECT_EQ(b.band_flux(), m.band_flux());
+    EXPECT_EQ(b.band_transit(), m.band_transit());
+    EXPECT_EQ(b.face_conductance(), m.face_conductance());
+    EXPECT_EQ(b.core_radius(), m.core_radius());
+  }
+  // Fill 0.53 (eta < 0, cap near the chord ends only): depth and s_b continuous at the switch,
+  // s_b decreasing, the grid divergence-free and of geometric volume.
+  const auto g = grid(0.53, LayerExchange::BalancedDepth);
+  const LayerExchange& ex = g.exchange();
+  const double wc = ex.w_cap();
+  ASSERT_GT(wc, 0.0);
+  ASSERT_LT(wc, 1.0);
+  const double xc = std::sqrt(1.0 - wc * wc), a = g.delta0() / g.section().L;
+  EXPECT_NEAR(ex.depth(xc * (1 + 1e-12)), ex.depth(xc * (1 - 1e-12)), 1e-10 * a);
+  EXPECT_NEAR(ex.depth(xc), a * wc, 1e-14);
+  double prev = ex.s_bottom(0.0);
+  for (int m = 1; m <= 10000; ++m) {
+    const double s = ex.s_bottom(m / 10000.0);
+    ASSERT_LE(s, prev) << m;
+    prev = s;
+  }
+  EXPECT_LE(test::worst_divergence(g).worst, 1e-15);
+  EXPECT_LT(std::abs(model_area(g) / g.section().area() - 1.0), 5e-4);
+}
