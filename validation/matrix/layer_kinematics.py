@@ -15,6 +15,8 @@ the model's own gamma_dot (results.csv gdot_model, the mu-of-I angle law):
                    shown as the analysis the data point to.
 DEM q/(gdot_dem depth^2/2) is the solids fraction a linear profile at the DEM's own shear rate
 and depth would need to carry its measured flux (the layer's dilation: not a kinematic quantity).
+gdot_eff: the model's mid-chord shear rate -2 psi_b/delta^2 (mass-consistent: gdot s_b(0); the others gdot),
+against the DEM's layer_shear_rate (its centre-column fit over 0.2-0.8 of its depth).
 Also the whole thickness profile: rms over the DEM's columns with |xi| < 0.8 L of
 (model lab-frame depth - DEM depth).
   /usr/bin/python3 validation/matrix/layer_kinematics.py   ->  validation/matrix/layer_kinematics.md
@@ -60,8 +62,10 @@ def main():
     names = ["thin-layer", "mass-consistent", "balanced-depth", "continuous"]
     lines = ["| point | fill | h/L | gdot model / DEM | DEM depth mm | " + " | ".join(n + " depth" for n in names) +
              " | DEM q/(wL^2/2) (/phi_bed) | DEM q/(gdot_dem depth^2/2) | " + " | ".join(n + " q" for n in names) + " | " +
-             " | ".join(n + " rms depth mm" for n in names) + " |",
-             "|" + "---|" * (5 + 2 * len(names) + 2 + len(names))]
+             " | ".join(n + " rms depth mm" for n in names) + " | " +
+             " | ".join(n + " gdot_eff" for n in names) + " |",
+             "|" + "---|" * (5 + 2 * len(names) + 2 + 2 * len(names))]
+    gerr = {n: [] for n in names}
     err = {n: [] for n in names}
     qerr = {n: [] for n in names}
     prof = {n: [] for n in names}
@@ -78,7 +82,10 @@ def main():
         qdem = ph["layer_flux_centre"][0] / phib / (0.5 * w * L * L)
         xc = ph["centre_xi"]
         m = models(xc, L, h, w, g)
+        gd = float(r["gdot_dem"])
+        geff = {n: (2 * m[n][1] / m[n][0] ** 2 if n != "continuous" else g) for n in names}  # -2 psi_b / delta^2
         for n in names:
+            gerr[n].append(geff[n] / gd - 1)
             err[n].append(m[n][0] - ddem)
             qerr[n].append(m[n][1] / (0.5 * w * L * L) - qdem)
             xs, ts = ph["profiles"]["xi"], ph["profiles"]["layer_thickness"][0]
@@ -87,7 +94,8 @@ def main():
         lines.append(f"| {pid} | {fill:.3f} | {h / L:+.3f} | {g:.1f} / {float(r['gdot_dem']):.1f} | {1e3 * ddem:.2f} | " +
                      " | ".join(f"{1e3 * m[n][0]:.2f}" for n in names) + f" | {qdem:.3f} | {ph['layer_flux_centre'][0] / (0.5 * float(r['gdot_dem']) * ddem * ddem):.3f} | " +
                      " | ".join(f"{m[n][1] / (0.5 * w * L * L):.3f}" for n in names) + " | " +
-                     " | ".join(f"{1e3 * prof[n][-1]:.2f}" for n in names) + " |")
+                     " | ".join(f"{1e3 * prof[n][-1]:.2f}" for n in names) + " | " +
+                     " | ".join(f"{geff[n]:.1f}" for n in names) + " |")
     lines.append("")
     for n in names:
         me = sum(abs(e) for e in err[n]) / len(err[n])
@@ -95,7 +103,9 @@ def main():
         mp = sum(prof[n]) / len(prof[n])
         lines.append(f"- {n}: mean |depth - DEM| at mid chord {1e3 * me:.2f} mm (mean signed {1e3 * sum(err[n]) / len(err[n]):+.2f}); "
                      f"mean |q - DEM| {mq:.3f} of omega L^2/2 (signed {sum(qerr[n]) / len(qerr[n]):+.3f}); "
-                     f"mean rms depth over |xi| < 0.8 L {1e3 * mp:.2f} mm")
+                     f"mean rms depth over |xi| < 0.8 L {1e3 * mp:.2f} mm; "
+                     f"mid-chord shear rate / DEM's - 1: mean |.| {sum(abs(e) for e in gerr[n]) / len(gerr[n]):.2f}, "
+                     f"without s50_r17_f20 (DEM 5.2 1/s) {sum(abs(e) for e, r in zip(gerr[n], rows) if r['id'] != 's50_r17_f20') / (len(rows) - 1):.2f}")
     text = "\n".join(lines) + "\n"
     open(os.path.join(HERE, "layer_kinematics.md"), "w").write(
         "Layer kinematics against the DEM (written by layer_kinematics.py; see its header)\n\n" + text)

@@ -4,7 +4,7 @@ its stored DEM reference, with both layer-bed exchanges (physics.md §8 D2).
 
 For each point of points.csv with a reference dem/<id>.json it runs
   segflow --case cases/matrix_<id>.toml --json --quiet --no-plots --set flow.layer_exchange=<X>
-for X = thin-layer and mass-consistent (cases written by make_cases.py), the case as it is (the
+for X = thin-layer, mass-consistent and balanced-depth (session 9; cases written by make_cases.py), the case as it is (the
 default exchange), the case with the session-5 kinematics ("given-angle": flow.angle_law = given,
 theta = the calibration run's at every point), and the case with Savage's k_D = 0.042 instead of
 the DEM-measured one ("savage-kD"), and writes
@@ -31,7 +31,7 @@ import late_window
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 WORK = os.environ.get("MATRIX_WORK", "/tmp/segflow_matrix_dem")
-EXCHANGES = ["thin-layer", "mass-consistent"]
+EXCHANGES = ["thin-layer", "mass-consistent", "balanced-depth"]
 G, D1 = 9.81, 3e-3
 
 
@@ -132,7 +132,7 @@ def main():
                "delta_dem_m": s["layer_thickness"], "dem_cpu_s": ref["provenance"]["cpu_time_s"]}
         for ex in EXCHANGES + ["given-angle", "savage-kD", None]:
             j = run_continuum(exe, pid, ex)
-            k = {"thin-layer": "thin", "mass-consistent": "mc", "given-angle": "ga", "savage-kD": "sav", None: "def"}[ex]
+            k = {"thin-layer": "thin", "mass-consistent": "mc", "balanced-depth": "bd", "given-angle": "ga", "savage-kD": "sav", None: "def"}[ex]
             if j is None:
                 for f in ("IS", "d", "z", "dn", "cpu", "Pe"):
                     row[f"{f}_{k}" + ("_s" if f == "cpu" else "")] = float("nan")
@@ -154,8 +154,8 @@ def main():
             row["delta0_model_m"] = j["regime"]["delta0_m"]
             row["theta_model_deg"] = j["regime"].get("dynamic_angle_deg", float("nan"))
         rows.append(row)
-        print(pid, "DEM %.4f +- %.4f  thin %.4f (%+.4f)  mc %.4f (%+.4f)  default (%s) %.4f (%+.4f)  given angle %.4f (%+.4f)  Savage k_D %.4f (%+.4f)" % (
-            IS, se, row["IS_thin"], row["d_thin"], row["IS_mc"], row["d_mc"], row["exchange_def"], row["IS_def"],
+        print(pid, "DEM %.4f +- %.4f  thin %.4f (%+.4f)  mc %.4f (%+.4f)  bd %.4f (%+.4f)  default (%s) %.4f (%+.4f)  given angle %.4f (%+.4f)  Savage k_D %.4f (%+.4f)" % (
+            IS, se, row["IS_thin"], row["d_thin"], row["IS_mc"], row["d_mc"], row["IS_bd"], row["d_bd"], row["exchange_def"], row["IS_def"],
             row["d_def"], row["IS_ga"], row["d_ga"], row["IS_sav"], row["d_sav"]), flush=True)
     if not rows:
         raise SystemExit("no DEM references yet")
@@ -170,8 +170,8 @@ def main():
 
 def write_md(rows):
     lines = ["DEM IS = mean over seeds (references.py: SE from the pooled seed-to-seed spread); seed 1 ± its within-run SE beside.", "",
-             "| point | mixture | RPM | Fr | fill | DEM IS ± SE (seeds: runs) | DEM seed 1 ± SE (window, rev) | DEM drift /rev | plateau | DEM MSER plateau (window, rev) | DEM IS noise-free | continuum thin-layer | Δ | Δ/SE | ΔISn | continuum mass-consistent | Δ | Δ/SE | **default (mu-of-I angle, DEM-MSD k_D, default exchange): IS, Δ, Δ/SE** | given angle: IS, Δ | Savage k_D 0.042: IS, Δ | DEM CPU s | continuum CPU s (thin, mc) | θ DEM / model | γ̇ DEM / model / given-angle (1/s) | δ DEM / δ0 model (mm) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| point | mixture | RPM | Fr | fill | DEM IS ± SE (seeds: runs) | DEM seed 1 ± SE (window, rev) | DEM drift /rev | plateau | DEM MSER plateau (window, rev) | DEM IS noise-free | continuum thin-layer | Δ | Δ/SE | ΔISn | continuum mass-consistent | Δ | Δ/SE | continuum balanced-depth | Δ | Δ/SE | **default (mu-of-I angle, DEM-MSD k_D, default exchange): IS, Δ, Δ/SE** | given angle: IS, Δ | Savage k_D 0.042: IS, Δ | DEM CPU s | continuum CPU s (thin, mc, bd) | θ DEM / model | γ̇ DEM / model / given-angle (1/s) | δ DEM / δ0 model (mm) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
             f"| {r['id']}{' (cal.)' if r['role'] == 'calibration' else ''} | {r['mixture']} | {r['rpm']:g} | {r['Fr']:.1e} | {r['fill']:.3f} | "
@@ -180,12 +180,13 @@ def write_md(rows):
             f"{'yes' if r['plateau'] else 'no'} | "
             f"{r['IS_dem_mser']:.4f} ± {r['IS_dem_mser_se']:.4f} ({r['mser_window_rev']}) | "
             f"{r['IS_dem_noise_free']:.4f} | {r['IS_thin']:.4f} | {r['d_thin']:+.4f} | {r['z_thin']:+.1f} | {r['dn_thin']:+.4f} | "
-            f"{r['IS_mc']:.4f} | {r['d_mc']:+.4f} | {r['z_mc']:+.1f} | {r['exchange_def']}: {r['IS_def']:.4f}, {r['d_def']:+.4f}, {r['z_def']:+.1f} | "
+            f"{r['IS_mc']:.4f} | {r['d_mc']:+.4f} | {r['z_mc']:+.1f} | {r['IS_bd']:.4f} | {r['d_bd']:+.4f} | {r['z_bd']:+.1f} | {r['exchange_def']}: {r['IS_def']:.4f}, {r['d_def']:+.4f}, {r['z_def']:+.1f} | "
             f"{r['IS_ga']:.4f}, {r['d_ga']:+.4f} | {r['IS_sav']:.4f}, {r['d_sav']:+.4f} | "
-            f"{r['dem_cpu_s']:.0f} | {r['cpu_thin_s']:.2f}, {r['cpu_mc_s']:.2f} | "
+            f"{r['dem_cpu_s']:.0f} | {r['cpu_thin_s']:.2f}, {r['cpu_mc_s']:.2f}, {r['cpu_bd_s']:.2f} | "
             f"{r['theta_dem_deg']:.1f} / {r['theta_model_deg']:.1f} | {r['gdot_dem']:.1f} ± {r['gdot_dem_se']:.1f} / {r['gdot_model']:.1f} / {r['gdot_given_angle']:.1f} | "
             f"{1e3 * r['delta_dem_m']:.1f} / {1e3 * r['delta0_model_m']:.1f} |")
     for k, name in (("thin", "thin-layer (mu-of-I angle)"), ("mc", "mass-consistent where possible (mu-of-I angle)"),
+                    ("bd", "balanced-depth (mu-of-I angle)"),
                     ("def", "**default: mu-of-I angle, DEM-MSD k_D, default exchange**"),
                     ("ga", "given angle (session 5 kinematics), DEM-MSD k_D"), ("sav", "mu-of-I angle, Savage k_D = 0.042")):
         d = [abs(r[f"d_{k}"]) for r in rows if math.isfinite(r[f"d_{k}"])]
@@ -205,6 +206,7 @@ def plot(rows):
     e = [2 * r["IS_dem_se"] for r in rows]
     ax.errorbar(x, [r["IS_thin"] for r in rows], xerr=e, fmt="o", label="thin-layer exchange", capsize=3)
     ax.errorbar(x, [r["IS_mc"] for r in rows], xerr=e, fmt="s", mfc="none", label="mass-consistent exchange (where possible)", capsize=3)
+    ax.errorbar(x, [r["IS_bd"] for r in rows], xerr=e, fmt="^", mfc="none", label="balanced-depth exchange", capsize=3)
     for r in rows:
         ax.annotate(r["id"], (r["IS_dem"], r["IS_thin"]), fontsize=6, xytext=(3, 3), textcoords="offset points")
     lo, hi = 0.0, 0.5
