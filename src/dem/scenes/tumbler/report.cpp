@@ -1,6 +1,8 @@
 #include "dem/scenes/tumbler/report.hpp"
 
 #include <cmath>
+#include <string>
+#include <tuple>
 
 #include "measure/intensity.hpp"
 
@@ -42,16 +44,38 @@ Layer flowing_layer(const Record& rec, double d) {
     }
   }
   if (!std::isfinite(L.delta)) return L;
-  std::vector<double> yy, uu;
-  for (std::size_t k = 0; k < ly.size(); ++k)
-    if (ly[k] >= 0.2 * L.delta && ly[k] <= 0.8 * L.delta) {
-      yy.push_back(-ly[k]);
-      uu.push_back(lu[k]);
-    }
-  if (yy.size() >= 2) {
-    const LinearFit lf = fit_line(yy, uu);
-    L.gd = lf.slope;
-    L.gd_se = lf.slope_se;
+  auto pick = [&](auto inside) {
+    std::vector<double> yy, uu;
+    for (std::size_t k = 0; k < ly.size(); ++k)
+      if (inside(ly[k])) {
+        yy.push_back(-ly[k]);
+        uu.push_back(lu[k]);
+      }
+    return std::pair{yy, uu};
+  };
+  auto [yy, uu] = pick([&](double y) { return y >= 0.2 * L.delta && y <= 0.8 * L.delta; });
+  L.status = "ok";
+  if (static_cast<int>(yy.size()) < kLayerFitMinBins) {
+    std::tie(yy, uu) = pick([&](double y) { return y + 0.5 * bin <= L.delta; });
+    L.status = "widened";
+  }
+  L.fit_bins = static_cast<long>(yy.size());
+  if (static_cast<int>(yy.size()) < kLayerFitMinBins) {
+    L.status = "degenerate: " + std::to_string(yy.size()) + " depth bins of 0.5 d wholly above the layer base (need " +
+               std::to_string(kLayerFitMinBins) + ")";
+    return L;
+  }
+  L.fit_from = -yy.front();
+  L.fit_to = -yy.back();
+  const LinearFit lf = fit_line(yy, uu);
+  L.gd = lf.slope;
+  L.gd_se = lf.slope_se;
+  if (!std::isfinite(L.gd)) {
+    L.status = "degenerate: the fit has no slope";
+    L.gd_se = kNaN;
+  } else if (!(L.gd_se > 1e-9 * std::abs(L.gd))) {  // residuals at rounding level: no SE
+    L.status = "degenerate: zero residuals, no standard error";
+    L.gd_se = kNaN;
   }
   return L;
 }
@@ -105,6 +129,20 @@ nlohmann::json summary(const Record& rec, const Observer& obs, const Layer& L, c
   j["layer_thickness"] = L.delta;
   j["layer_shear_rate"] = L.gd;
   j["layer_shear_rate_se"] = L.gd_se;
+  j["layer_shear_rate_fit"] = {{"status", L.status}, {"bins", L.fit_bins}, {"depth_from", L.fit_from},
+                               {"depth_to", L.fit_to}, {"bin", kLayerBin * s.d}};
+  // Two layer thicknesses, two references (validation/dem_scenes/NOTES.md, Session 9).
+  j["layer_definitions"] = {
+      {"layer_thickness",
+       "depth below the chord (the fitted equivalent-filled-height line) of the first zero of the particle-count mean "
+       "downstream velocity, 0.5 d bins over |xi| <= 2 d; particles above the chord not counted"},
+      {"phase.layer_thickness_centre",
+       "from the phi_bed/2 free surface (phase.surface_centre above the chord) to the first u <= 0 of the "
+       "volume-weighted velocity, d/2 rows, the 1-d column centred at phase.centre_xi"},
+      {"layer_shear_rate", "OLS slope -du/d(depth) of the layer_thickness record over its bins in [0.2, 0.8] of "
+                           "layer_thickness (layer_shear_rate_fit); its SE is the residual SE of time-averaged bins, "
+                           "not sampling noise"},
+      {"surface_speed", "mean downstream velocity of the first bin below the chord (0 to 0.5 d), not at the free surface"}};
   j["surface_speed"] = L.u_surf;
   j["revolutions"] = o.t_end / o.T_rev;
   if (o.replayed > 0) j["replayed_states"] = o.replayed;
@@ -121,6 +159,9 @@ nlohmann::json summary(const Record& rec, const Observer& obs, const Layer& L, c
   j["units"] = {{"box_size", "m"}, {"dynamic_angle", "deg"}, {"dynamic_angle_sd", "deg"}, {"dynamic_angle_se", "deg"}, {"layer_thickness", "m"},
                 {"layer_shear_rate", "1/s"}, {"surface_speed", "m/s"}, {"dt", "s"}, {"wall_time", "s"}};
   j["warnings"] = o.warnings;
+  if (L.status != "ok")
+    j["warnings"].push_back("layer_shear_rate: " + L.status + " (layer_thickness " + std::to_string(L.delta * 1e3) +
+                            " mm, " + std::to_string(L.fit_bins) + " bins fitted)");
   return j;
 }
 
