@@ -20,7 +20,8 @@ For every stored matrix run (validation/matrix/dem*/<point>.json):
                below the layer base: phi_bed omega (R^2 - r_b^2) / 2, r_b = h - (surf - delta_surf)
                (steady mass balance through the vertical cut at mid chord; < 1 where the bed
                lags the wall or a creeping zone carries the return).
-Then per point the mean and sample sd of gd_fit over seeds (dem, dem_seed2, dem_seed3).
+Then per point the mean, sample sd and SE of the mean of gd_fit over seeds (dem, dem_seed2,
+dem_seed3: same case, different tumbler.seed; dem_dt0* are other time steps, left out).
   /usr/bin/python3 validation/matrix/layer_fit_check.py  ->  validation/matrix/layer_fit_check.md
 """
 import glob, json, math, os, re, statistics
@@ -63,10 +64,10 @@ def main():
             by_point.setdefault(pid, []).append(d["layer_shear_rate"])
     out = ["DEM layer measurements from the stored summaries (written by layer_fit_check.py; see its header)", "",
            "| run | fill | rpm | delta_chord mm | delta_surf mm | surf mm | delta_surf - delta_chord - surf mm | bins | gd_fit 1/s | gd_flux 1/s | q/q_sb | angle sd deg |",
-           "|" + "---|" * 12] + rows + ["", "| point | seeds | gd_fit mean | sd over seeds |", "|---|---|---|---|"]
+           "|" + "---|" * 12] + rows + ["", "| point | seeds | gd_fit mean | sd over seeds | SE of the mean (sd/sqrt n) |", "|---|---|---|---|---|"]
     for pid, v in sorted(by_point.items()):
         sd = statistics.stdev(v) if len(v) > 1 else float("nan")
-        out.append(f"| {pid} | {len(v)} | {statistics.mean(v):.2f} | {sd:.2f} |")
+        out.append(f"| {pid} | {len(v)} | {statistics.mean(v):.2f} | {sd:.2f} | {sd / math.sqrt(len(v)):.2f} |")
     text = "\n".join(out) + "\n"
     open(os.path.join(HERE, "layer_fit_check.md"), "w").write(text)
     print(text)

@@ -27,8 +27,9 @@ std::pair<double, double> random_mixing_is(const Case& c, const Drum& dr, const 
 //         than kLayerFitMinBins there (a layer thinner than about 2.2 d), the fit is widened to
 //         every bin lying wholly above delta; with fewer still it is degenerate: gd and gd_se NaN.
 //  gd_se: the OLS residual standard error over those bins (n - 2 dof). The bins are time
-//         averages, so it measures the profile's departure from a line, not sampling noise (the
-//         seed-to-seed spread is several times larger, NOTES Session 9). Residuals at rounding level
+//         averages, so it measures the profile's departure from a line, not sampling noise (on 3
+//         bins it is up to 10x below the seed-to-seed spread, on 4-5 bins above it; NOTES
+//         Session 9, validation/matrix/layer_fit_check.md). Residuals at rounding level
 //         (SE <= 1e-9 |gd|) or n < 3 give NaN, never 0.
 //  status: "ok", "widened" or "degenerate: <why>", so that a bad fit says so.
 constexpr int kLayerFitMinBins = 3;
