@@ -93,6 +93,28 @@ TEST(ShearCellDem, HeavyIntrudersSinkLightOnesRise) {
   }
 }
 
+// A concentrated mixture (session 9, validation/fit/run_concentration.sh): half the grains heavy
+// (intruder.fraction = 0.5 sets their count from the bed's solid volume), force "mixture" from
+// strain 5. The body forces sum to zero (rho_mean from the drawn volumes), so the bottom wall's
+// expected load is the lid's to round-off, and the heavy half sinks (the scene's in-core
+// estimator, many tracks, >= 3 SE).
+TEST(ShearCellDem, ConcentratedMixtureCarriesTheLidLoadAndItsHeavyHalfSinks) {
+  const auto j = run_scene("shear_cell_dem.toml",
+                           small_cell({"intruder.fraction=0.5", "intruder.force=\"mixture\"",
+                                       "intruder.force_from_strain=5", "intruder.rho=4108",
+                                       "shear.wall_velocity=1.2", "shear.strain=9", "shear.settle_strain=5",
+                                       "intruder.fit_from_strain=5.5"}));
+  const double P = num(j, "pressure");
+  EXPECT_NEAR(num(j, "pressure_bottom_expected"), P, 1e-9 * P);
+  // 0.58 * (6 x 5 x 12 d^3) solid, half of it in grains of d: lround(0.5 * 0.58 * 360 / (pi/6)) = 199.
+  EXPECT_GE(num(j, "intruders_fitted"), 100);
+  EXPECT_LT(num(j, "segregation_velocity"), -3.0 * num(j, "segregation_velocity_se"));
+  EXPECT_THROW(run_scene("shear_cell_dem.toml", {"intruder.force=\"mixture\"", "shear.gravity=\"full\""}),
+               segflow::InputError);
+  EXPECT_THROW(run_scene("shear_cell_dem.toml", {"intruder.force_from_strain=5", "shear.gravity=\"full\""}),
+               segflow::InputError);
+}
+
 // Bad input fails before anything runs, naming the key (the CLI turns this into exit status 2
 // with file:line:col).
 TEST(ShearCellDem, InconsistentKeysAreInputErrors) {

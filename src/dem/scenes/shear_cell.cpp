@@ -8,7 +8,9 @@
 //     and P is measured.
 //   - Modified gravity: only the intruders feel a body force, (rho_i - rho_bulk) V g for density
 //     intruders or their weight rho_i V g for size intruders (thesis §4.2, §6.2); or full gravity.
-//   - Eight intruders placed at random in the upper (sinking) or lower (rising) part of the bed.
+//   - Eight intruders placed at random in the upper (sinking) or lower (rising) part of the bed;
+//     or a concentrated mixture (intruder.fraction: placed at random; force "mixture", switched on
+//     once the mixed bed shears steadily: intruder.force_from_strain).
 // Every measurement is a time series in /shear_cell/series plus a steady-window mean with its
 // batch-means standard error (attributes steady_mean / steady_se, and the JSON).
 // The phases of a run live in src/dem/scenes/shear_cell/: spec (read the case), build (plan the
@@ -69,11 +71,22 @@ void declare(Schema& s) {
 
   s.add_table_doc("intruder", "the intruders (thesis: eight, differing in density, size or wetness)");
   s.add(int_key("intruder.count", 8, 0, 10000, "number of intruders"));
+  s.add(real_key("intruder.fraction", "-", 0.0, 0.0, 0.9,
+                 "a concentrated mixture: the intruder species' volume fraction of the free grains (0 = use "
+                 "intruder.count); > 0 sets the count from it and places them at random through the bed"));
   s.add(real_key("intruder.d_ratio", "-", 1.0, 0.2, 4.0, "intruder diameter / bulk diameter r (thesis 0.35-1)"));
-  s.add(string_key("intruder.force", std::string("auto"), {"auto", "net", "weight", "none"},
-                   "modified gravity: net = (rho_i - rho_bulk) V g, weight = rho_i V g, auto = net if the densities differ else weight"));
-  s.add(string_key("intruder.placement", std::string("auto"), {"auto", "upper", "lower"},
-                   "where they start: auto = upper part if they sink, lower part if they rise"));
+  s.add(string_key("intruder.force", std::string("auto"), {"auto", "net", "weight", "mixture", "none"},
+                   "modified gravity: net = (rho_i - rho_bulk) V g, weight = rho_i V g, mixture = (rho_i - rho_mean) V g on "
+                   "every free grain (rho_mean their volume mean: no net body force, the lid's pressure through a mixed "
+                   "bed; once it segregates, the pressure between the layers falls), auto = net if the densities "
+                   "differ else weight"));
+  s.add(real_key("intruder.force_from_strain", "-", 0.0, 0.0, 1e6,
+                 "modified gravity: the intruder force starts at this strain, once the compaction has ended (0 = "
+                 "from the start); a later start keeps a mixed bed mixed until it shears steadily (else the forced "
+                 "grains fall through the loose fill while the lid lowers)"));
+  s.add(string_key("intruder.placement", std::string("auto"), {"auto", "upper", "lower", "mixed"},
+                   "where they start: auto = upper part if they sink, lower part if they rise (mixed if "
+                   "intruder.fraction > 0); mixed = random sites through the whole bed"));
   s.add(real_key("intruder.fit_from_strain", "-", 4.0, 0.0, 1e6, "strain before the segregation-velocity fit may start"));
   s.add(real_key("intruder.min_fit_strain", "-", 0.5, 0.0, 1e6,
                  "an intruder's in-core track must last this strain to enter the fit"));

@@ -101,7 +101,9 @@ std::vector<Vec3> fill_sites(const Plan& g, Rng& rng) {
 
 void add_bed(Cell& cell, const Case& c, const Spec& sp, const Plan& g, Rng& rng) {
   const std::vector<Vec3> sites = fill_sites(g, rng);
-  const double band_lo = sp.place == "upper" ? 0.58 : 0.22, band_hi = sp.place == "upper" ? 0.78 : 0.42;
+  const bool mixed = sp.place == "mixed";
+  const double band_lo = mixed ? 0.0 : sp.place == "upper" ? 0.58 : 0.22;
+  const double band_hi = mixed ? 1.0 : sp.place == "upper" ? 0.78 : 0.42;
   std::vector<long> band;
   for (long q = 0; q < g.n_total; ++q) {
     const double fr = (sites[q].y - g.y_b) / (g.y_fill1 + 0.5 * g.layer_dy - g.y_b);
@@ -120,7 +122,6 @@ void add_bed(Cell& cell, const Case& c, const Spec& sp, const Plan& g, Rng& rng)
                  0.05 * U * rng.normal()};
     if (is_intr_site[q]) {
       const int id = cell.eng->add_particle(x, 0.5 * sp.di, 1, v);
-      cell.eng->set_external_force(id, {0.0, sp.f_intr, 0.0});
       cell.intr_ids.push_back(id);
     } else {
       cell.bulk_ids.push_back(cell.eng->add_particle(x, 0.5 * draw_diameter(rng, sp.d, sp.p), 0, v));
@@ -129,6 +130,22 @@ void add_bed(Cell& cell, const Case& c, const Spec& sp, const Plan& g, Rng& rng)
 }
 
 }  // namespace
+
+void apply_intruder_force(Cell& cell, const Spec& sp) {
+  Engine& eng = *cell.eng;
+  if (!sp.mixture_force) {
+    for (int id : cell.intr_ids) eng.set_external_force(id, {0.0, sp.f_intr, 0.0});
+    return;
+  }
+  // (rho_i - rho_mean) V_i g with rho_mean the volume mean of these grains: the forces sum to zero.
+  const auto vol = [&](int id) { return 4.0 / 3.0 * M_PI * std::pow(eng.radii()[id], 3); };
+  double Vb = 0, Vi = 0;
+  for (int id : cell.bulk_ids) Vb += vol(id);
+  for (int id : cell.intr_ids) Vi += vol(id);
+  const double rho_mean = (sp.bulk.rho * Vb + sp.intr.rho * Vi) / (Vb + Vi);
+  for (int id : cell.intr_ids) eng.set_external_force(id, {0.0, -(sp.intr.rho - rho_mean) * vol(id) * sp.g, 0.0});
+  for (int id : cell.bulk_ids) eng.set_external_force(id, {0.0, -(sp.bulk.rho - rho_mean) * vol(id) * sp.g, 0.0});
+}
 
 Cell build_cell(const Case& c, const Spec& sp, const Plan& g) {
   Rng rng(static_cast<std::uint64_t>(c.integer("shear.seed")) * 0x9E3779B97F4A7C15ull + 17);
@@ -145,6 +162,7 @@ Cell build_cell(const Case& c, const Spec& sp, const Plan& g) {
   cell.eng = std::make_unique<Engine>(dom, std::vector<Material>{sp.bulk, sp.intr, sp.wall}, cfg);
   add_walls(cell, sp, g, rng);
   add_bed(cell, c, sp, g, rng);
+  if (!(sp.force_from_strain > 0.0)) apply_intruder_force(cell, sp);
   cell.warnings = cell.eng->initialize();
   const std::size_t N = cell.eng->size();
   cell.is_bulk.assign(N, 0);

@@ -43,5 +43,7 @@ struct Cell {
 };
 
 Cell build_cell(const Case& c, const Spec& sp, const Plan& g);
+// Sets the modified-gravity body forces (at build, or from intruder.force_from_strain: drive.cpp).
+void apply_intruder_force(Cell& cell, const Spec& sp);
 
 }  // namespace segflow::dem::scenes::shear_cell

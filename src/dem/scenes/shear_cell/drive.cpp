@@ -78,6 +78,13 @@ Record drive(Cell& cell, const Spec& sp, const Plan& g, const Schedule& sc, LidC
   Engine& eng = *cell.eng;
   ProgressBar bar("shear cell", ctx.progress);
   Record regular = rec;
+  // intruder.force_from_strain: the body forces start at the first sample at or after that strain
+  // with the compaction over (and again, idempotently, at every later one: a restart needs no state).
+  const auto force_on = [&] {
+    if (sp.force_from_strain > 0.0 && !lc.descending && eng.time() * sp.gamma_nom >= sp.force_from_strain)
+      apply_intruder_force(cell, sp);
+  };
+  force_on();
   while (eng.step_count() < sc.total_steps) {
     const long todo =
         std::min(sc.sample_steps - eng.step_count() % sc.sample_steps, sc.total_steps - eng.step_count());
@@ -85,6 +92,7 @@ Record drive(Cell& cell, const Spec& sp, const Plan& g, const Schedule& sc, LidC
     const bool on_grid = eng.step_count() % sc.sample_steps == 0;
     if (!on_grid && !ctx.checkpoint_to.empty()) regular = rec;
     sample(cell, sp, g, eng.time(), sc.t_settle, rec);
+    force_on();
     if (on_grid && !ctx.checkpoint_to.empty() && eng.step_count() >= sc.total_steps) regular = rec;
     std::ostringstream det;
     det.precision(3);

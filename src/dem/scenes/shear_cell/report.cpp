@@ -179,7 +179,7 @@ void summary_rheology(nlohmann::json& j, Record& rec, const Cell& cell, const Sp
   const Engine& eng = *cell.eng;
   double body = 0;
   for (std::size_t i = 0; i < eng.size(); ++i)
-    if (cell.is_free[i]) body += sp.modified ? (cell.is_intr[i] ? -sp.f_intr : 0.0) : eng.masses()[i] * sp.g;
+    if (cell.is_free[i]) body += sp.modified ? -eng.external_forces()[i].y : eng.masses()[i] * sp.g;
   j["pressure_bottom_expected"] = Pt.mean + body / sp.A;
   j["pressure_core"] = Pc.mean;
   j["pressure_core_se"] = Pc.se;

@@ -54,6 +54,7 @@ Spec read_spec(const Case& c) {
   s.n_fins = static_cast<int>(c.integer("shear.fins"));
   s.n_intr = static_cast<int>(c.integer("intruder.count"));
   s.r_ratio = c.real("intruder.d_ratio");
+  s.fraction = c.real("intruder.fraction");
   s.strain_total = c.real("shear.strain");
   s.lid_mass = c.real("shear.lid_mass");
   s.batches = static_cast<int>(c.real("shear.batches"));
@@ -64,7 +65,9 @@ Spec read_spec(const Case& c) {
   const double Vbar = M_PI / 6.0 * s.d * s.d * s.d * (1.0 + s.p * s.p);  // <d^3> of uniform d(1 +- p)
   s.di = s.r_ratio * s.d;
   s.Vi = M_PI / 6.0 * s.di * s.di * s.di;
-  s.n_bulk = std::max<long>(1, std::lround((c.real("shear.fill_phi") * s.A * s.depth - s.n_intr * s.Vi) / Vbar));
+  const double V_solid = c.real("shear.fill_phi") * s.A * s.depth;
+  if (s.fraction > 0.0) s.n_intr = static_cast<int>(std::lround(s.fraction * V_solid / s.Vi));
+  s.n_bulk = std::max<long>(1, std::lround((V_solid - s.n_intr * s.Vi) / Vbar));
   // Intruder body force under modified gravity (thesis §4.2: net force on the heavy ones only);
   // under full gravity the engine applies m g to every free particle.
   std::string fmode = c.str("intruder.force");
@@ -72,10 +75,25 @@ Spec read_spec(const Case& c) {
   if (s.modified) {
     if (fmode == "net") s.f_intr = -(s.intr.rho - s.bulk.rho) * s.Vi * s.g;
     else if (fmode == "weight") s.f_intr = -s.intr.rho * s.Vi * s.g;
+    else if (fmode == "mixture") {
+      // (rho_i - rho_mean) V_i g on every free grain; rho_mean, the volume mean over the drawn grains,
+      // is set with the forces (apply_intruder_force), so they sum to zero. Here the nominal value.
+      s.mixture_force = true;
+      const double Vb = s.n_bulk * Vbar, Vt = Vb + s.n_intr * s.Vi;
+      const double rho_mean = (s.bulk.rho * Vb + s.intr.rho * s.n_intr * s.Vi) / Vt;
+      s.f_intr = -(s.intr.rho - rho_mean) * s.Vi * s.g;
+    }
+  } else if (fmode == "mixture") {
+    c.fail("intruder.force", "\"mixture\" needs shear.gravity = \"modified\"");
   }
+  s.force_from_strain = c.real("intruder.force_from_strain");
+  if (s.force_from_strain > 0.0 && !s.modified)
+    c.fail("intruder.force_from_strain", "needs shear.gravity = \"modified\" (full gravity acts on every grain from the start)");
+  if (s.force_from_strain >= s.strain_total)
+    c.fail("intruder.force_from_strain", "must be below shear.strain (" + std::to_string(s.strain_total) + ")");
   const bool rising = s.modified ? s.f_intr > 0.0 : (s.intr.rho < s.bulk.rho);
   s.place = c.str("intruder.placement");
-  if (s.place == "auto") s.place = rising ? "lower" : "upper";
+  if (s.place == "auto") s.place = s.fraction > 0.0 ? "mixed" : rising ? "lower" : "upper";
   return s;
 }
 

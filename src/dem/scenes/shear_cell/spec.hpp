@@ -18,6 +18,9 @@ struct Spec {
   double H_nom = 0, gamma_nom = 0, A = 0, di = 0, Vi = 0;
   long n_bulk = 0;
   double f_intr = 0.0;  // intruder body force along +y under modified gravity, N
+  bool mixture_force = false;      // intruder.force = "mixture" (f_intr above: its nominal value)
+  double force_from_strain = 0.0;  // > 0: the intruder force starts at this strain (after the compaction)
+  double fraction = 0.0;           // intruder.fraction (0 = the count was given)
   std::string place;    // "upper" | "lower"
 };
 
