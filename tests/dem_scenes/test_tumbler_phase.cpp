@@ -136,3 +136,26 @@ TEST(TumblerPhase, RevolutionMeansOfCompleteRevolutions) {
   EXPECT_DOUBLE_EQ(m[0], 2.0);
   EXPECT_DOUBLE_EQ(m[1], 6.0);
 }
+
+// The summary keeps the centre column's fields by row: phi = 0.5 and u = (eta + 1.5) * scale in the
+// bed (eta <= 0.5), NaN (null) above it; a phase without samples gives an empty list.
+TEST(TumblerPhase, SummaryKeepsTheCentreColumnProfile) {
+  PhaseAverage pa(unit_layout(2));
+  add_bed(pa, 0, 2.0, 0.1);
+  const nlohmann::json j = phase_summary(pa);
+  const auto& cc = j.at("centre_column");
+  ASSERT_EQ(cc.at("eta").size(), 10u);
+  ASSERT_EQ(cc.at("u").at(0).size(), 10u);
+  EXPECT_TRUE(cc.at("u").at(1).empty());
+  for (int k = 0; k < 10; ++k) {
+    const double eta = cc.at("eta").at(k).get<double>();
+    EXPECT_NEAR(eta, -4.5 + k, 1e-12);
+    if (eta > 0.5) {
+      EXPECT_TRUE(cc.at("u").at(0).at(k).is_null());
+      EXPECT_NEAR(cc.at("phi").at(0).at(k).get<double>(), 0.0, 1e-12);
+    } else {
+      EXPECT_NEAR(cc.at("u").at(0).at(k).get<double>(), (eta + 1.5) * 2.0, 1e-12);
+      EXPECT_NEAR(cc.at("phi").at(0).at(k).get<double>(), 0.5, 1e-12);
+    }
+  }
+}

@@ -99,7 +99,8 @@ class PhaseAverage {
 
 // Outputs of the phase averages (tumbler_phase_io.cpp): HDF5 under `group`, and the JSON summary
 // (per phase: samples, IS, angle, layer thickness and flux at the chord centre, where the baffle
-// cuts the layer; the period-averaged IS with its range).
+// cuts the layer; the period-averaged IS with its range; centre_column: the centre column's eta,
+// and phi and u by row per phase, [] for a phase without samples).
 namespace segflow::dem::scenes {
 void write_phase_average(const PhaseAverage& pa, const std::string& group, Hdf5File& out);
 nlohmann::json phase_summary(const PhaseAverage& pa);

@@ -58,7 +58,8 @@ nlohmann::json phase_summary(const PhaseAverage& pa) {
   const PhaseLayout& l = pa.layout();
   const int ic = centre_column(pa);
   std::vector<double> n, is, ang, thick, flux, surf;
-  nlohmann::json cuts = nlohmann::json::array(), prof_s = cuts, prof_t = cuts, prof_q = cuts, baf = cuts;
+  nlohmann::json cuts = nlohmann::json::array(), prof_s = cuts, prof_t = cuts, prof_q = cuts, baf = cuts, col_phi = cuts,
+                 col_u = cuts;
   for (int p = 0; p < l.phases; ++p) {
     const PhaseLayer L = pa.layer(p);
     n.push_back(static_cast<double>(pa.samples(p)));
@@ -73,6 +74,19 @@ nlohmann::json phase_summary(const PhaseAverage& pa) {
     prof_t.push_back(nums(L.thickness));
     prof_q.push_back(nums(L.flux));
     baf.push_back(nums(pa.baffle(p)));
+    // The centre column's phi and u by row (empty for a phase with no samples): what the layer
+    // thickness and flux at the centre are read from, kept so that the bed's rotation under the
+    // layer can be checked from the JSON alone (validation/dem_scenes/NOTES.md, Session 9).
+    std::vector<double> cu, cp;
+    if (pa.samples(p) > 0) {
+      const std::vector<double> ph = pa.phi(p), uu = pa.u(p);
+      for (int k = 0; k < l.rows; ++k) {
+        cp.push_back(ph[ic * l.rows + k]);
+        cu.push_back(uu[ic * l.rows + k]);
+      }
+    }
+    col_phi.push_back(nums(cp));
+    col_u.push_back(nums(cu));
   }
   std::vector<double> xi;
   for (int i = 0; i < l.columns; ++i) xi.push_back(pa.xi_centre(i));
@@ -89,6 +103,9 @@ nlohmann::json phase_summary(const PhaseAverage& pa) {
   j["layer_thickness_centre"] = nums(thick);
   j["layer_flux_centre"] = nums(flux);
   j["surface_centre"] = nums(surf);
+  std::vector<double> eta;
+  for (int k = 0; k < l.rows; ++k) eta.push_back(pa.eta_centre(k));
+  j["centre_column"] = {{"eta", nums(eta)}, {"phi", col_phi}, {"u", col_u}};
   j["IS_period_mean"] = json_number(pi.mean);
   j["IS_period_min"] = json_number(pi.min);
   j["IS_period_max"] = json_number(pi.max);
