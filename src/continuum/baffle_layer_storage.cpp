@@ -89,6 +89,60 @@ double LayerStorageModel::interp(const std::vector<double>& v, double x) const {
   return v[i] + a * (v[i + 1] - v[i]);
 }
 
+double LayerStorageModel::plate_capacity(double t) const {
+  const double l = spec_.baffle.length;
+  if (!(l > 0.0)) return 0.0;
+  const double beta = baffle_angle(spec_.baffle, t);
+  const PlatePoint r = baffle_point(spec_.sec, spec_.baffle, beta, spec_.sec.R);
+  if (!(r.x < 0.0)) return 0.0;  // the bucket (plate + wall) opens upwards only on the rising side
+  const PlatePoint p = baffle_point(spec_.sec, spec_.baffle, beta, spec_.sec.R - l);
+  // Gravity in the surface frame is (sin theta, -cos theta): the plate's descent towards its tip.
+  const double down = ((p.x - r.x) * std::sin(spec_.theta) - (p.y - r.y) * std::cos(spec_.theta)) / l;
+  const double a = std::asin(std::clamp(down, -1.0, 1.0));
+  if (!(a < spec_.theta_s)) return 0.0;
+  return 0.5 * l * l * std::tan(std::min(spec_.theta_s - a, 0.25 * M_PI));
+}
+
+double LayerStorageModel::measured_angle(double t, const std::vector<double>& d, double load) const {
+  const double L = spec_.sec.L, h = spec_.sec.h, sn = std::sin(spec_.theta), cs = std::cos(spec_.theta);
+  const double width = spec_.column_width > 0.0 ? spec_.column_width : (spec_.plate_thickness > 0.0 ? spec_.plate_thickness : 0.1 * L);
+  const double span = 0.6 * L;
+  const int ncol = std::max(3, static_cast<int>(std::floor(2.0 * span / width)));
+  const double w = 2.0 * span / ncol;
+  std::vector<double> s(d.size()), X(ncol), Y(ncol);
+  for (std::size_t i = 0; i < d.size(); ++i) s[i] = d[i] - dss_[i];
+  // Surface frame (x, y) -> laboratory: X = h sin - x cos - y sin, Y = -h cos - x sin + y cos (the DEM's
+  // frame: axis at the origin, the surface rising to +X).
+  for (int k = 0; k < ncol; ++k) {
+    X[k] = -span + (k + 0.5) * w;
+    double x = (h * sn - X[k]) / cs;
+    for (int it = 0; it < 60; ++it) {  // a contraction by |s_x| tan(theta)
+      const double x1 = (h * sn - interp(s, x) * sn - X[k]) / cs;
+      const bool done = std::abs(x1 - x) < 1e-13 * L;
+      x = x1;
+      if (done) break;
+    }
+    Y[k] = -h * cs - x * sn + interp(s, x) * cs;
+  }
+  const double l = spec_.baffle.length;
+  if (l > 0.0 && (spec_.plate_thickness > 0.0 || load > 0.0)) {
+    const double beta = baffle_angle(spec_.baffle, t);
+    const PlatePoint r = baffle_point(spec_.sec, spec_.baffle, beta, spec_.sec.R);
+    const PlatePoint p = baffle_point(spec_.sec, spec_.baffle, beta, spec_.sec.R - l);
+    const double solid = spec_.plate_thickness * l / kPlateSamples / w, carried = load / kPlateSamples / w;
+    for (int m = 0; m < kPlateSamples; ++m) {
+      const double a = (m + 0.5) / kPlateSamples, x = r.x + a * (p.x - r.x), y = r.y + a * (p.y - r.y);
+      const int k = static_cast<int>(std::floor((h * sn - x * cs - y * sn + span) / w));
+      if (k < 0 || k >= ncol) continue;
+      // Beyond the chord's ends the drum holds bed below the chord's level only.
+      const bool submerged = std::abs(x) < L ? y < interp(s, x) : y < 0.0;
+      if (submerged) Y[k] -= solid;
+      Y[k] += carried;
+    }
+  }
+  return std::atan(line_fit(X, Y).first) * 180.0 / M_PI;
+}
+
 StorageObstruction LayerStorageModel::obstruction(double t, const std::vector<double>& d) const {
   StorageObstruction o;
   if (spec_.baffle.length <= 0.0) return o;
@@ -183,11 +237,48 @@ double LayerStorageModel::stable_step(const std::vector<double>& d) const {
 // Time sums of one period, per phase bin.
 struct LayerStorageModel::PhaseSums {
   std::vector<std::vector<double>> depth, flux;
-  std::vector<double> dur, mid, full, plate_x, plate_t;
+  std::vector<double> dur, mid, full, plate_x, plate_t, angle, angle_flat, load;
+  double load_max = 0.0, captured = 0.0, released = 0.0;
   PhaseSums(std::size_t bins, std::size_t n)
       : depth(bins, std::vector<double>(n, 0.0)), flux(bins, std::vector<double>(n, 0.0)), dur(bins, 0.0), mid(bins, 0.0),
-        full(bins, 0.0), plate_x(bins, 0.0), plate_t(bins, 0.0) {}
+        full(bins, 0.0), plate_x(bins, 0.0), plate_t(bins, 0.0), angle(bins, 0.0), angle_flat(bins, 0.0), load(bins, 0.0) {}
 };
+
+// The plate's load, between steps (operator split; the layer volume plus the load is unchanged to
+// round-off): when the upstream wall of the last step has opened, the cells upstream of its face give
+// up their rise over the steady depth, in proportion, up to the room left on the plate; whatever the
+// load exceeds the plate's capacity now spills into the cell under the tip. True if d changed.
+bool LayerStorageModel::load_step(double t, const StorageObstruction& o, bool wall_up, std::size_t wall_face,
+                                  std::vector<double>& d, double& load, PhaseSums& sums) const {
+  const double C = plate_capacity(t);
+  bool changed = false;
+  if (wall_up && !o.full && C > load) {
+    double excess = 0.0;
+    for (std::size_t i = 0; i < wall_face; ++i) excess += std::max(0.0, d[i] - dss_[i]) * dx_[i];
+    if (excess > 0.0) {
+      const double take = std::min(excess, C - load), share = take / excess;
+      double taken = 0.0;
+      for (std::size_t i = 0; i < wall_face; ++i) {
+        const double dv = share * std::max(0.0, d[i] - dss_[i]);
+        d[i] -= dv;
+        taken += dv * dx_[i];
+      }
+      load += taken;
+      sums.captured += taken;
+      changed = true;
+    }
+  }
+  if (load > C) {
+    const double spill = load - C;
+    const PlatePoint p = baffle_point(spec_.sec, spec_.baffle, baffle_angle(spec_.baffle, t), spec_.sec.R - spec_.baffle.length);
+    const auto j = static_cast<std::size_t>(std::clamp((p.x - xf_[0]) / dx_[0], 0.0, static_cast<double>(xc_.size()) - 0.5));
+    d[j] += spill / dx_[j];
+    load = C;
+    sums.released += spill;
+    changed = true;
+  }
+  return changed;
+}
 
 LayerStorageResult LayerStorageModel::run_periodic(const LayerStorageOptions& opt) const {
   const std::size_t N = xc_.size(), B = static_cast<std::size_t>(std::max(1L, opt.bins));
@@ -200,15 +291,20 @@ LayerStorageResult LayerStorageModel::run_periodic(const LayerStorageOptions& op
   std::size_t n_mid = 0;
   for (double x : xc_) n_mid += std::abs(x) < 0.5 * L;
   PhaseSums sums(B, N);
-  double min_depth = INFINITY;
+  double min_depth = INFINITY, load = 0.0;
+  bool wall_up = false;  // the last step's plate walled the layer at the upstream end (x < 0)
+  std::size_t wall_face = 0;
   for (long n = 1; n <= opt.max_periods; ++n) {
     const std::vector<double> d_start = d;
     sums = PhaseSums(B, N);
     min_depth = INFINITY;
     const double t0 = static_cast<double>(n - 1) * T, t_end = static_cast<double>(n) * T;
     for (double t = t0; t_end - t > 1e-12 * T;) {
+      StorageObstruction o = obstruction(t, d);  // the plate is held over the step
+      if (spec_.plate_load && load_step(t, o, wall_up, wall_face, d, load, sums)) o = obstruction(t, d);
+      wall_up = o.full && o.x < 0.0;
+      wall_face = o.face;
       const double dt = std::min(stable_step(d), t_end - t);
-      const StorageObstruction o = obstruction(t, d);  // the plate is held over the step
       face_fluxes(d, o, q);
       // Phase bin of the step's midpoint; left-rectangle time sums of the step's start state.
       const auto b = std::min(B - 1, static_cast<std::size_t>(baffle_angle(spec_.baffle, t + 0.5 * dt) / (2.0 * M_PI) * B));
@@ -222,6 +318,10 @@ LayerStorageResult LayerStorageModel::run_periodic(const LayerStorageOptions& op
         min_depth = std::min(min_depth, d[i]);
       }
       sums.mid[b] += dt * qm / static_cast<double>(n_mid);
+      sums.angle[b] += dt * measured_angle(t, d, load);
+      sums.angle_flat[b] += dt * measured_angle(t, dss_, 0.0);
+      sums.load[b] += dt * load;
+      sums.load_max = std::max(sums.load_max, load);
       if (o.present) {
         sums.full[b] += o.full ? dt : 0.0;
         sums.plate_x[b] += dt * o.x;
@@ -235,7 +335,7 @@ LayerStorageResult LayerStorageModel::run_periodic(const LayerStorageOptions& op
       for (std::size_t i = 0; i < N; ++i) d[i] += 0.5 * dt * (k1[i] + k2[i]);
       t += dt;
       ++res.steps;
-      res.mass_error_max = std::max(res.mass_error_max, std::abs(volume(d) - V0) / V0);
+      res.mass_error_max = std::max(res.mass_error_max, std::abs(volume(d) + load - V0) / V0);
     }
     double change = 0.0;
     for (std::size_t i = 0; i < N; ++i) change = std::max(change, std::abs(d[i] - d_start[i]) / delta0_);
@@ -247,6 +347,7 @@ LayerStorageResult LayerStorageModel::run_periodic(const LayerStorageOptions& op
     }
   }
   summarise(sums, min_depth, res);
+  res.load_end = load;
   return res;
 }
 
@@ -257,6 +358,12 @@ void LayerStorageModel::summarise(const PhaseSums& sums, double min_depth, Layer
   res.depth.assign(B, std::vector<double>(N, kNaN));
   res.flux = res.surface = res.depth;
   res.tilt_deg.assign(B, kNaN);
+  res.measured_angle_deg.assign(B, kNaN);
+  res.measured_angle_flat_deg.assign(B, kNaN);
+  res.load.assign(B, kNaN);
+  res.load_max = sums.load_max;
+  res.load_captured = sums.captured;
+  res.load_released = sums.released;
   res.mid_flux_ratio.assign(B, kNaN);
   res.full_cut.assign(B, kNaN);
   res.plate_x.assign(B, kNaN);
@@ -275,6 +382,9 @@ void LayerStorageModel::summarise(const PhaseSums& sums, double min_depth, Layer
     for (std::size_t i = 0; i < N; ++i) res.surface[b][i] = s[i] - (icpt + slope * xc_[i]);
     res.tilt_deg[b] = -std::atan(slope) * 180.0 / M_PI;  // the surface rising downstream is less steep
     res.mid_flux_ratio[b] = sums.mid[b] / w;
+    res.measured_angle_deg[b] = sums.angle[b] / w;
+    res.measured_angle_flat_deg[b] = sums.angle_flat[b] / w;
+    res.load[b] = sums.load[b] / w;
     res.full_cut[b] = sums.full[b] / w;
     if (sums.plate_t[b] > 0.0) res.plate_x[b] = sums.plate_x[b] / sums.plate_t[b];
     mid_mean += res.mid_flux_ratio[b];
@@ -298,12 +408,16 @@ nlohmann::json layer_storage_json(const LayerStorageResult& r) {
     return a;
   };
   return {{"model", "depth-averaged thin layer with storage: d_t + q_x = -omega x, q = gamma_dot d^2 G(slope) / 2, the plate a "
-                    "weir / gate / wall at one face (validation/baffle/STORAGE.md); kinematics only, the segregation runs on "
+                    "weir / gate / wall at one face, optionally carrying a load out of the layer at the upstream end (validation/baffle/STORAGE.md); kinematics only, the segregation runs on "
                     "the quasi-steady layer"},
           {"periods", r.periods},
           {"converged", r.converged},
           {"steps", r.steps},
           {"change_per_period", arr(r.change_per_period)},
+          {"load_max_m2", r.load_max},
+          {"load_captured_m2_last_period", r.load_captured},
+          {"load_released_m2_last_period", r.load_released},
+          {"load_end_m2", r.load_end},
           {"volume_error_max_relative", r.mass_error_max},
           {"full_cut_fraction_of_period", r.full_cut_fraction},
           {"min_depth_over_delta0", r.min_depth_over_delta0},
@@ -316,7 +430,10 @@ nlohmann::json layer_storage_json(const LayerStorageResult& r) {
             {"tilt_deg", arr(r.tilt_deg)},
             {"mid_chord_flux_ratio", arr(r.mid_flux_ratio)},
             {"full_cut_fraction", arr(r.full_cut)},
-            {"plate_x_m", arr(r.plate_x)}}}};
+            {"plate_x_m", arr(r.plate_x)},
+            {"measured_angle_deg", arr(r.measured_angle_deg)},
+            {"measured_angle_steady_surface_deg", arr(r.measured_angle_flat_deg)},
+            {"load_m2", arr(r.load)}}}};
 }
 
 }  // namespace segflow

@@ -38,6 +38,13 @@ struct LayerStorageSpec {
   BaffleSpec baffle;                  // length 0: no baffle (the steady thin layer)
   double plate_thickness = 0.0;       // m: the plate obstructs its line +- half of this, vertically
   int cells = 48;
+  // The plate's load (STORAGE.md "The plate's load"): when a wall at the upstream end opens, the plate
+  // lifts what the wall held above the steady surface, up to what a heap at theta_s can rest on it
+  // against the drum wall, and spills the excess over its tip as it tilts. false: the session-8 model.
+  bool plate_load = false;
+  // m: the DEM scene's surface columns for measured_angle (its particle diameter); 0: the plate
+  // thickness, or L/10 without one.
+  double column_width = 0.0;
 };
 
 struct LayerStorageOptions {
@@ -71,6 +78,12 @@ struct LayerStorageResult {
   // the share of the bin with a full cut and the plate's mean x while it obstructs (NaN: never).
   std::vector<std::vector<double>> depth, flux, surface;
   std::vector<double> tilt_deg, mid_flux_ratio, full_cut, plate_x;
+  // Per phase bin: the surface angle as the DEM scene measures it (deg; measured_angle), the same
+  // of the steady surface d_ss with the plate where it is (what the quasi-steady layer would read), the
+  // mean load on the plate (m^2). Last period: the largest load, the volume lifted onto the plate and
+  // spilled back (m^2, equal over a period); the load at the end of the run.
+  std::vector<double> measured_angle_deg, measured_angle_flat_deg, load;
+  double load_max = 0.0, load_captured = 0.0, load_released = 0.0, load_end = 0.0;
 };
 
 class LayerStorageModel {
@@ -86,6 +99,18 @@ class LayerStorageModel {
   double delta0() const { return delta0_; }
   double volume(const std::vector<double>& d) const;  // m^2: sum of d dx (bulk, per unit drum length)
 
+  // What the plate can hold at time t (m^2 per unit drum length): a heap on its upper face against
+  // the drum wall with its free surface at the static angle from the tip, (l^2/2) tan(theta_s - a),
+  // a the plate's descent below the horizontal towards its tip (capped at 45 deg, the wall's height
+  // then l); 0 unless the plate is at the upstream end (its root at x < 0) with a < theta_s.
+  double plate_capacity(double t) const;
+  // The surface angle (deg) as the DEM scene measures it (src/dem/scenes/tumbler/record.cpp,
+  // Observer::surface): vertical laboratory columns of ~column_width over |x_lab| < 0.6 L, each
+  // column's height from the particle volume it holds, a least-squares line. The plate's solid is
+  // not particle volume: its area below the surface comes off its columns (plate_thickness x length);
+  // a load on the plate is particle volume in the columns under the plate.
+  double measured_angle(double t, const std::vector<double>& d, double load) const;
+
   StorageObstruction obstruction(double t, const std::vector<double>& d) const;
   // Face fluxes q_0..q_N (q_0 = q_N = 0), m^2/s, and the rates d d/dt, m/s.
   void fluxes(double t, const std::vector<double>& d, std::vector<double>& q) const;
@@ -99,6 +124,8 @@ class LayerStorageModel {
   void face_fluxes(const std::vector<double>& d, const StorageObstruction& o, std::vector<double>& q) const;
   void divergence(const std::vector<double>& q, std::vector<double>& r) const;
   void summarise(const PhaseSums& sums, double min_depth, LayerStorageResult& res) const;
+  bool load_step(double t, const StorageObstruction& o, bool wall_up, std::size_t wall_face, std::vector<double>& d, double& load,
+                 PhaseSums& sums) const;
   double slope_factor(double s_x) const;               // G
   double slope_factor_derivative(double s_x) const;    // |dG/ds_x|
   double interp(const std::vector<double>& v, double x) const;  // linear between centres

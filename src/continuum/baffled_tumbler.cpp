@@ -35,6 +35,10 @@ void declare_baffle_keys(Schema& s) {
                  "the plate's thickness, for the layer-storage model only (it obstructs its line +- half of it; the DEM's "
                  "baffle is a row of particles of the particle diameter)"));
   s.add(int_key("numerics.layer_storage_cells", 48, 8, 4000, "cells along the chord of the layer-storage model"));
+  s.add(bool_key("geometry.baffle_carries_load", true,
+                 "layer-storage model only: the plate lifts what its wall held at the upstream end out of the layer, up to a heap "
+                 "at flow.static_angle on it, and spills it over its tip as it tilts (validation/baffle/STORAGE.md); false: "
+                 "the plate carries nothing"));
 }
 
 BaffleSettings read_baffle_settings(const Case& c, const TumblerSettings& t) {
@@ -49,6 +53,7 @@ BaffleSettings read_baffle_settings(const Case& c, const TumblerSettings& t) {
   b.layer_storage = c.boolean("output.layer_storage");
   b.storage_cells = c.integer("numerics.layer_storage_cells");
   b.plate_thickness = c.real("geometry.baffle_thickness");
+  b.plate_load = c.boolean("geometry.baffle_carries_load");
   if (b.layer_storage && !(t.theta > t.theta_s))
     c.fail("flow.static_angle", "output.layer_storage: the layer's slope law (Eq. 3-3) needs flow.static_angle below flow.dynamic_angle (" +
                                     fmt_sig(t.theta / kDeg) + " deg)");
@@ -109,6 +114,7 @@ nlohmann::json BaffledTumblerProblem::layer_storage() const {
     s.baffle = baffle_.spec;
     s.cells = static_cast<int>(baffle_.storage_cells);
     s.plate_thickness = baffle_.plate_thickness;
+    s.plate_load = baffle_.plate_load;
     LayerStorageOptions o;
     o.bins = baffle_.phase_bins;
     storage_ = layer_storage_json(LayerStorageModel(s).run_periodic(o));

@@ -25,6 +25,7 @@ struct BaffleSettings {
   bool layer_storage = false;  // also solve the layer-storage model (baffle_layer_storage.hpp) and report it
   long storage_cells = 48;
   double plate_thickness = 0.0;  // m, geometry.baffle_thickness (the storage model's plate)
+  bool plate_load = true;        // geometry.baffle_carries_load (the storage model's plate load)
 };
 
 class BaffledTumblerProblem final : public TumblerProblem {

@@ -140,3 +140,78 @@ TEST(LayerStorage, CaseKeyRunsItAndChecksTheStaticAngle) {
   EXPECT_TRUE(s.at("converged").get<bool>());
   fs::remove_all(dir);
 }
+
+// The DEM scene's surface angle (measured_angle) reads a tilted flat surface s = eps x as the chord's
+// angle less atan(eps) (a line stays a line under the frame's rotation, and the column fit is exact on
+// it); a plate of no thickness carrying nothing leaves it there whatever its position.
+TEST(LayerStorage, MeasuredAngleOfALineIsItsAngle) {
+  LayerStorageSpec spec = size_drum(0.5);
+  spec.column_width = 0.003;
+  const LayerStorageModel m(spec);
+  for (double eps : {0.0, 0.05, -0.08}) {
+    std::vector<double> d = m.steady_depth();
+    for (std::size_t i = 0; i < d.size(); ++i) d[i] += eps * m.x_centres()[i];
+    const double want = (spec.theta - std::atan(eps)) / kDeg;
+    for (double t : {0.0, 0.7, 1.9, 3.1}) EXPECT_NEAR(m.measured_angle(t, d, 0.0), want, 1e-9) << eps << " " << t;
+  }
+}
+
+// The plate's solid is not particle volume: at the bottom (angle 0) it stands vertical in the laboratory,
+// wholly in the column about X = 0; with an odd number of columns that column is the window's centre, so
+// the fitted slope is unchanged; anywhere in the upstream half of the window (X > 0, where the surface is
+// high) it takes volume off the high side and the measured surface is less steep.
+TEST(LayerStorage, MeasuredAngleCountsThePlateSolidOut) {
+  LayerStorageSpec spec = size_drum(0.5);
+  spec.plate_thickness = 0.003;
+  spec.column_width = 1.2 * spec.sec.L / 7.5;  // 7 columns
+  const LayerStorageModel m(spec);
+  const double T = 2.0 * M_PI / spec.omega;
+  EXPECT_NEAR(m.measured_angle(0.0, m.steady_depth(), 0.0), spec.theta / kDeg, 1e-9);
+  // Angle 30 deg: the plate leans from the bottom towards the upstream wall (laboratory X > 0), below the surface.
+  const PlatePoint tip = baffle_point(spec.sec, spec.baffle, baffle_angle(spec.baffle, T / 12.0), spec.sec.R - spec.baffle.length);
+  const double X = spec.sec.h * std::sin(spec.theta) - tip.x * std::cos(spec.theta) - tip.y * std::sin(spec.theta);
+  ASSERT_GT(X, 0.0);
+  ASSERT_LT(tip.y, 0.0);
+  EXPECT_LT(m.measured_angle(T / 12.0, m.steady_depth(), 0.0), spec.theta / kDeg - 1.0);
+}
+
+// The plate's load: over the last period of the size drum's periodic state the plate lifts volume out
+// of the layer at the upstream end and spills all of it back (the two equal to round-off, nothing left
+// at the period's end), never more than its capacity, and the layer volume plus the load is exact.
+TEST(LayerStorage, PlateLoadVolumeIsExactOverAPeriod) {
+  LayerStorageSpec spec = size_drum(0.5);
+  spec.plate_thickness = 0.003;
+  spec.plate_load = true;
+  const LayerStorageModel m(spec);
+  const LayerStorageResult res = m.run_periodic({1e-3, 40, 12});
+  EXPECT_TRUE(res.converged);
+  EXPECT_LT(res.mass_error_max, 1e-12);
+  EXPECT_GT(res.load_captured, 1e-3 * m.delta0() * spec.sec.L);  // it does carry something
+  EXPECT_NEAR(res.load_released, res.load_captured, 1e-12 * res.load_captured);
+  EXPECT_EQ(res.load_end, 0.0);
+  const double l = spec.baffle.length;
+  EXPECT_LE(res.load_max, 0.5 * l * l + 1e-18);
+  double cap = 0.0;
+  for (int k = 0; k < 720; ++k) cap = std::max(cap, m.plate_capacity(k / 720.0 * 2.0 * M_PI / spec.omega));
+  EXPECT_LE(res.load_max, cap * (1.0 + 1e-12));
+}
+
+// The limit where it is the session-8 model: in the half-full drum the plate never walls the layer at
+// the upstream end, so it never takes a load and the run is the same, number for number, with it on or off.
+TEST(LayerStorage, PlateLoadReducesToTheOldModelWithoutAnUpstreamWall) {
+  LayerStorageSpec spec = size_drum(0.5);
+  spec.sec = DrumSection::from_fill(0.03, 0.512);
+  spec.theta = 29.9 * kDeg;
+  spec.shear_rate = 17.0;
+  spec.baffle.theta = spec.theta;
+  spec.plate_thickness = 0.003;
+  const LayerStorageResult off = LayerStorageModel(spec).run_periodic({1e-3, 40, 12});
+  spec.plate_load = true;
+  const LayerStorageResult on = LayerStorageModel(spec).run_periodic({1e-3, 40, 12});
+  EXPECT_EQ(on.load_captured, 0.0);
+  EXPECT_EQ(on.steps, off.steps);
+  for (std::size_t b = 0; b < on.depth.size(); ++b) {
+    for (std::size_t i = 0; i < on.depth[b].size(); ++i) EXPECT_EQ(on.depth[b][i], off.depth[b][i]);
+    EXPECT_EQ(on.mid_flux_ratio[b], off.mid_flux_ratio[b]);
+  }
+}

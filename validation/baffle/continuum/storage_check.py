@@ -96,6 +96,13 @@ def compare(run, dem, m):
     dem_tilt = [a - sum(ph["dynamic_angle"]) / B for a in ph["dynamic_angle"]]
     mt = m["phase"]["tilt_deg"]
     mtilt = [t - sum(mt) / B for t in mt]
+    # The surface angle as the DEM scene measures it (particle volume in laboratory columns over
+    # |x_lab| < 0.6 L, the plate's solid not counted; the model's measured_angle): the storage model's,
+    # and the steady surface's with the plate where it is (what the quasi-steady layer reads).
+    ma = m["phase"].get("measured_angle_deg")
+    fa = m["phase"].get("measured_angle_steady_surface_deg")
+    mmeas = [a - sum(ma) / B for a in ma] if ma else [float("nan")] * B
+    fmeas = [a - sum(fa) / B for a in fa] if fa else [float("nan")] * B
     # Layer depth at the centre over its period mean.
     dh = ph["layer_thickness_centre"]
     dh = [h / (sum(dh) / B) for h in dh]
@@ -118,7 +125,9 @@ def compare(run, dem, m):
             "noise": noise, "quiet": len(quiet),
             "rms_qs": rms([v - 1 for v in dq]), "rms_storage": rms([a - b for a, b in zip(dq, mq)]),
             "corr_q": corr(dq, mq), "rms_tilt_qs": rms(dem_tilt), "rms_tilt": rms([a - b for a, b in zip(dem_tilt, mtilt)]),
-            "corr_tilt": corr(dem_tilt, mtilt),
+            "corr_tilt": corr(dem_tilt, mtilt), "mmeas": mmeas, "fmeas": fmeas,
+            "rms_meas_flat": rms([a - b for a, b in zip(dem_tilt, fmeas)]), "corr_meas_flat": corr(dem_tilt, fmeas),
+            "rms_meas": rms([a - b for a, b in zip(dem_tilt, mmeas)]), "corr_meas": corr(dem_tilt, mmeas),
             "cut_both": sum(a and b for a, b in zip(dem_in, mod_in)), "cut_dem": sum(a and not b for a, b in zip(dem_in, mod_in)),
             "cut_model": sum(b and not a for a, b in zip(dem_in, mod_in)), "rms_h_qs": rms([v - 1 for v in dh]),
             "rms_h": rms([a - b for a, b in zip(dh, mh)]), "srf_dem": rms([s for s, _ in srf]),
@@ -160,14 +169,16 @@ def main():
            "their correlation, and the DEM's noise (RMS of its flux ratio - 1 in the bins where neither has the plate "
            "in the layer)." % (named + "".join(" --set " + e for e in extra[1::2]) + (" --tag " + tag[1:] if tag else "")), "",
            "| run | full-cut share of the period (model) | volume error | periods | flux ratio: DEM noise | RMS qs | RMS storage | corr | "
-           "tilt deg: RMS qs | RMS storage | corr | centre depth ratio: RMS qs | RMS storage | surface mm: DEM RMS | RMS DEM - model | "
+           "tilt deg (model's chord fit): RMS qs | RMS storage | corr | tilt deg (DEM measure): RMS flat + plate | corr | RMS storage | corr | "
+           "centre depth ratio: RMS qs | RMS storage | surface mm: DEM RMS | RMS DEM - model | "
            "bins with the plate in the layer: both / DEM only / model only |",
-           "|" + "---|" * 16]
+           "|" + "---|" * 20]
     for r in res:
         m = r["m"]
-        out.append("| %s | %.3f | %.1e | %d | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %d / %d / %d |" % (
+        out.append("| %s | %.3f | %.1e | %d | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f | %.1f | %.2f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %d / %d / %d |" % (
             r["run"], m["full_cut_fraction_of_period"], m["volume_error_max_relative"], m["periods"], r["noise"],
-            r["rms_qs"], r["rms_storage"], r["corr_q"], r["rms_tilt_qs"], r["rms_tilt"], r["corr_tilt"], r["rms_h_qs"],
+            r["rms_qs"], r["rms_storage"], r["corr_q"], r["rms_tilt_qs"], r["rms_tilt"], r["corr_tilt"],
+            r["rms_meas_flat"], r["corr_meas_flat"], r["rms_meas"], r["corr_meas"], r["rms_h_qs"],
             r["rms_h"], r["srf_dem"] * 1e3, r["srf_diff"] * 1e3, r["cut_both"], r["cut_dem"], r["cut_model"]))
     out += ["", "Per phase bin (DEM / storage model): mid-chord flux ratio, tilt (deg), plate in the layer (D: DEM's cut, M: "
             "model's obstruction, F: model full cut > half the bin).", ""]
@@ -184,6 +195,42 @@ def main():
         out.append("| plate | " + " | ".join(("D" if d else "") + ("M" if mm else "") + ("F" if f > 0.5 else "")
                                           for d, mm, f in zip(r["dem_in"], r["mod_in"], full)) + " |")
         out.append("")
+    # Per family (density: fill ~0.51; size: fill 0.32-0.35), the range over its runs.
+    fam = {"density": [r for r in res if r["run"].startswith("dens")], "size": [r for r in res if r["run"].startswith("size")]}
+    keys = [("noise", "flux ratio: DEM noise"), ("rms_qs", "flux RMS qs"), ("rms_storage", "flux RMS storage"),
+            ("corr_q", "flux corr"), ("rms_tilt_qs", "tilt RMS flat"), ("rms_meas_flat", "tilt RMS flat + plate solid"),
+            ("corr_meas_flat", "tilt corr flat + plate"), ("rms_meas", "tilt RMS storage"), ("corr_meas", "tilt corr storage"),
+            ("rms_h_qs", "centre depth RMS qs"), ("rms_h", "centre depth RMS storage")]
+    summ = ["", "Per family, range over its runs (tilt in the DEM's measure: its fitted surface angle less its period mean, "
+            "against the model's measured_angle, the DEM scene's column fit applied to the model's surface with the plate's "
+            "solid counted out; 'flat + plate solid' is the steady surface read the same way):", "",
+            "| family | runs | " + " | ".join(k[1] for k in keys) + " |", "|" + "---|" * (len(keys) + 2)]
+    for name, rs in fam.items():
+        if not rs:
+            continue
+        cells = []
+        for k, _ in keys:
+            v = [r[k] for r in rs if not math.isnan(r[k])]
+            cells.append("%.2f..%.2f" % (min(v), max(v)) if v else "-")
+        summ.append("| %s | %d | " % (name, len(rs)) + " | ".join(cells) + " |")
+    loads = ["", "Plate load (last period): " + ", ".join("%s %.0f mm^2 lifted (max on the plate %.0f)" % (
+        r["run"], 1e6 * r["m"].get("load_captured_m2_last_period", 0.0), 1e6 * r["m"].get("load_max_m2", 0.0)) for r in res) + "."]
+    out[4:4] = summ + loads + [""]
+    # Tilt rows in the DEM's measure, per run.
+    extra_rows = {}
+    for r in res:
+        extra_rows[r["run"]] = ["| tilt model, DEM measure | " + " | ".join("%.1f" % v for v in r["mmeas"]) + " |",
+                                "| tilt flat + plate solid | " + " | ".join("%.1f" % v for v in r["fmeas"]) + " |"]
+    final = []
+    current = None
+    for line in out:
+        if line.startswith("**") and line.endswith("**"):
+            current = line.strip("*")
+        final.append(line)
+        if current in extra_rows and line.startswith("| tilt model |"):
+            final += extra_rows[current]
+    out = final
+    json.dump([{k: v for k, v in r.items() if k != "m"} for r in res], open(os.path.join(here, "storage_check%s.json" % tag), "w"), indent=1)
     open(os.path.join(here, "storage_check%s.md" % tag), "w").write("\n".join(out) + "\n")
     print("\n".join(out))
 
