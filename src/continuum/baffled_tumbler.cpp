@@ -35,10 +35,10 @@ void declare_baffle_keys(Schema& s) {
                  "the plate's thickness, for the layer-storage model only (it obstructs its line +- half of it; the DEM's "
                  "baffle is a row of particles of the particle diameter)"));
   s.add(int_key("numerics.layer_storage_cells", 48, 8, 4000, "cells along the chord of the layer-storage model"));
-  s.add(bool_key("geometry.baffle_carries_load", true,
+  s.add(bool_key("geometry.baffle_carries_load", false,
                  "layer-storage model only: the plate lifts what its wall held at the upstream end out of the layer, up to a heap "
-                 "at flow.static_angle on it, and spills it over its tip as it tilts (validation/baffle/STORAGE.md); false: "
-                 "the plate carries nothing"));
+                 "at flow.static_angle on it, and spills it over its tip as it tilts (validation/baffle/STORAGE.md; off by "
+                 "default: against the DEM it changes nothing at fill 0.5 and little at fill 0.345, not for the better)"));
 }
 
 BaffleSettings read_baffle_settings(const Case& c, const TumblerSettings& t) {

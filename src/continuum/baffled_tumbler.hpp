@@ -6,8 +6,8 @@
 // baffle_periodic.hpp integrates it to its periodic state (no Newton steady solve).
 //
 // Case keys: the tumbler's, plus geometry.baffle_length, geometry.baffle_angle,
-// numerics.periodic_tol, numerics.max_periods, output.phase_bins, output.layer_storage and
-// numerics.layer_storage_cells.
+// numerics.periodic_tol, numerics.max_periods, output.phase_bins, output.layer_storage,
+// numerics.layer_storage_cells, geometry.baffle_thickness and geometry.baffle_carries_load.
 #pragma once
 #include <memory>
 #include <mutex>
@@ -25,7 +25,7 @@ struct BaffleSettings {
   bool layer_storage = false;  // also solve the layer-storage model (baffle_layer_storage.hpp) and report it
   long storage_cells = 48;
   double plate_thickness = 0.0;  // m, geometry.baffle_thickness (the storage model's plate)
-  bool plate_load = true;        // geometry.baffle_carries_load (the storage model's plate load)
+  bool plate_load = false;       // geometry.baffle_carries_load (the storage model's plate load)
 };
 
 class BaffledTumblerProblem final : public TumblerProblem {

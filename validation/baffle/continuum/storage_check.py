@@ -13,6 +13,11 @@ geometry.baffle_thickness = the DEM baffle's particle diameter, keeps the model'
   - where the plate obstructs the layer (model) and where the DEM finds the baffle inside its layer.
 The DEM's own noise on a phase bin is estimated from the bins in which neither finds the plate in
 the layer (there both should read 1 / 0), so a difference can be judged against it.
+Tilt is compared twice: as before (session 8) the DEM's fitted angle against the least-squares line
+through the model's whole surface, and in the DEM's own measure (the model's phase.measured_angle_deg:
+the DEM scene's column fit over |x_lab| < 0.6 L applied to the model, the plate's solid counted out),
+beside the steady surface read the same way ('flat + plate'); the DEM's tilt noise is the RMS of its angle
+less 'flat + plate' in the quiet bins.
 Usage (repository root): validation/baffle/continuum/storage_check.py BUILD_DIR [RUN ...] [--set KEY=VALUE ...] [--tag TAG] [--reuse]
 (--reuse: compare the stored storage/<run>[_TAG].json without running segflow.) Writes validation/baffle/continuum/storage_check[_TAG].md (and storage/<run>[_TAG].json); a --set after the
 defaults overrides them (e.g. --set geometry.baffle_thickness=0 --tag thin)."""
@@ -121,8 +126,11 @@ def compare(run, dem, m):
     mod_in = [p is not None for p in m["phase"]["plate_x_m"]]
     quiet = [b for b in range(B) if not dem_in[b] and not mod_in[b]]
     noise = rms([dq[b] - 1 for b in quiet])
+    # The same for the tilt in the DEM's measure: the DEM's angle less the steady surface's read with the plate,
+    # in those bins (the plate's solid may still sit in the window's columns there, below the layer).
+    tilt_noise = rms([dem_tilt[b] - fmeas[b] for b in quiet])
     return {"run": run, "B": B, "dq": dq, "mq": mq, "dem_tilt": dem_tilt, "mtilt": mtilt, "dh": dh, "mh": mh,
-            "noise": noise, "quiet": len(quiet),
+            "noise": noise, "tilt_noise": tilt_noise, "quiet": len(quiet),
             "rms_qs": rms([v - 1 for v in dq]), "rms_storage": rms([a - b for a, b in zip(dq, mq)]),
             "corr_q": corr(dq, mq), "rms_tilt_qs": rms(dem_tilt), "rms_tilt": rms([a - b for a, b in zip(dem_tilt, mtilt)]),
             "corr_tilt": corr(dem_tilt, mtilt), "mmeas": mmeas, "fmeas": fmeas,
@@ -198,7 +206,7 @@ def main():
     # Per family (density: fill ~0.51; size: fill 0.32-0.35), the range over its runs.
     fam = {"density": [r for r in res if r["run"].startswith("dens")], "size": [r for r in res if r["run"].startswith("size")]}
     keys = [("noise", "flux ratio: DEM noise"), ("rms_qs", "flux RMS qs"), ("rms_storage", "flux RMS storage"),
-            ("corr_q", "flux corr"), ("rms_tilt_qs", "tilt RMS flat"), ("rms_meas_flat", "tilt RMS flat + plate solid"),
+            ("corr_q", "flux corr"), ("tilt_noise", "tilt: DEM noise"), ("rms_tilt_qs", "tilt RMS flat"), ("rms_meas_flat", "tilt RMS flat + plate solid"),
             ("corr_meas_flat", "tilt corr flat + plate"), ("rms_meas", "tilt RMS storage"), ("corr_meas", "tilt corr storage"),
             ("rms_h_qs", "centre depth RMS qs"), ("rms_h", "centre depth RMS storage")]
     summ = ["", "Per family, range over its runs (tilt in the DEM's measure: its fitted surface angle less its period mean, "
