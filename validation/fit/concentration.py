@@ -201,28 +201,38 @@ def main():
 
 def calibration_protocol(rereduce, window=(6.0, 10.0)):
     """The dilute runs in the k runs' own protocol (CAL=1 run_concentration.sh: net force from the start,
-    upper band, 20 strains): this estimator over strain 6-10 and the scene's in-core-track estimate."""
+    upper band, 20 strains): this estimator over strain 6-10, the scene's in-core-track estimate, and the
+    closure at the run's I, per (ratio, lid pressure, U). P = 468 Pa at U = 2.4 m/s keeps I near the 117 Pa,
+    1.2 m/s runs' (I ~ U/sqrt(P)): the closure says w_s is the same at fixed I, a drag picture
+    (w_s ~ Delta rho g d^2 gamma_dot / (mu P)) says P^-1/2, i.e. half."""
+    p = closure_params()
     res = {}
     for js in sorted(glob.glob(os.path.join(CDIR, "cal", "rho*_cal_s*.json"))):
         if js.endswith(".drift.json"):
             continue
-        rho = float(re.search(r"rho(\d+)_", os.path.basename(js)).group(1))
+        m = re.search(r"rho(\d+)_F0_P([\d.]+)_U([\d.]+)_cal", os.path.basename(js))
+        key = (float(m.group(1)) / RHO_B, float(m.group(2)), float(m.group(3)))
         h5, dj = js[:-5] + ".h5", js[:-5] + ".drift.json"
         if os.path.exists(h5) and (rereduce or not os.path.exists(dj)):
             json.dump(reduce_run(h5, list(window), 1), open(dj, "w"), indent=1)
         if not os.path.exists(dj):
             continue
-        res.setdefault(rho / RHO_B, []).append((json.load(open(dj))["w_s"], -json.load(open(js))["segregation_velocity"]))
+        j = json.load(open(js))
+        res.setdefault(key, []).append((json.load(open(dj))["w_s"], -j["segregation_velocity"], j["inertia_number"]))
     out = []
-    for ratio, v in sorted(res.items()):
-        w = np.array([x[0] for x in v]); sc = np.array([x[1] for x in v])
+    for (ratio, P, U), v in sorted(res.items()):
+        w = np.array([x[0] for x in v]); sc = np.array([x[1] for x in v]); I = float(np.mean([x[2] for x in v]))
         n = len(w)
-        out.append({"rho_ratio": ratio, "seeds": n, "window_strain": list(window), "w_s": float(w.mean()),
-                    "w_s_se": float(w.std(ddof=1) / math.sqrt(n)), "scene_in_core_tracks": float(sc.mean()),
-                    "scene_in_core_tracks_se": float(sc.std(ddof=1) / math.sqrt(n))})
-        print(f"calibration protocol, ratio {ratio:.2f}, {n} seeds: w_s (this estimator, strain 6-10) "
-              f"{1e3*w.mean():.2f} +- {1e3*w.std(ddof=1)/math.sqrt(n):.2f} mm/s; scene (tracks, strain 4-20) "
-              f"{1e3*sc.mean():.2f} +- {1e3*sc.std(ddof=1)/math.sqrt(n):.2f} mm/s")
+        cl = closure_ws(I, ratio, p)
+        out.append({"rho_ratio": ratio, "P_lid": P, "U": U, "seeds": n, "window_strain": list(window), "I": I,
+                    "w_s": float(w.mean()), "w_s_se": float(w.std(ddof=1) / math.sqrt(n)),
+                    "scene_in_core_tracks": float(sc.mean()), "scene_in_core_tracks_se": float(sc.std(ddof=1) / math.sqrt(n)),
+                    "closure": cl, "dem_over_closure": float(w.mean()) / cl,
+                    "dem_over_closure_se": float(w.std(ddof=1) / math.sqrt(n)) / cl})
+        print(f"k protocol, ratio {ratio:.2f}, P {P:g} Pa, U {U:g} m/s, {n} seeds, I {I:.3f}: w_s (this estimator, "
+              f"strain 6-10) {1e3*w.mean():.2f} +- {1e3*w.std(ddof=1)/math.sqrt(n):.2f} mm/s; scene (tracks, strain "
+              f"4-20) {1e3*sc.mean():.2f} +- {1e3*sc.std(ddof=1)/math.sqrt(n):.2f}; closure {1e3*cl:.2f}; "
+              f"DEM/closure {w.mean()/cl:.3f} +- {w.std(ddof=1)/math.sqrt(n)/cl:.3f}")
     return out
 
 
