@@ -2,7 +2,10 @@
 // STORAGE.md): without a baffle its discrete steady state is the thin layer's, exactly; the cells'
 // rates sum to zero at any state and time, so the layer volume is conserved to round-off through
 // full cuts (which the test checks do occur); a wall stores exactly the bed's supply upstream of
-// it; bad input is refused; the case key runs it and reports it.
+// it; bad input is refused; the case key runs it and reports it. Session 9: the DEM's own surface-angle
+// measure applied to the model reads a plane as its angle and counts the plate's solid out; the plate's
+// load keeps layer + load exact and spills over a period all it lifts; without an upstream wall it is
+// the session-8 model number for number.
 #include <gtest/gtest.h>
 
 #include <cmath>
