@@ -103,15 +103,16 @@ std::unique_ptr<ContinuumProblem> t_steady_problem(const ContinuumProblem& compa
 // t_steady and the IS(t) series from the whole ladder (warm-up, Newton, settling) on `clock`;
 // false when its Newton did not converge (the companion then integrates instead).
 bool t_steady_from(ContinuumProblem& clock, const NumericsOptions& copt, bool progress_bar, ContinuumResult& r,
-                   std::string& how) {
+                   std::string& how, std::vector<double>* root = nullptr) {
   ContinuumResult c = run_ladder(clock, copt, progress_bar);
   if (!c.newton.converged) return false;
   r.t = std::move(c.t), r.IS = std::move(c.IS), r.IS_normalized = std::move(c.IS_normalized);
   r.residual = std::move(c.residual);
-  r.t_steady = c.t_steady, r.t_final = c.t_final, r.stats = c.stats;
+  r.t_steady = c.t_steady, r.t_steady_bound = c.t_steady_bound, r.t_final = c.t_final, r.stats = c.stats;
   r.t_steady_resolution = clock.resolution();
   for (const auto& w : c.warnings) r.warnings.push_back("grid " + std::to_string(clock.resolution()) + " (t_steady): " + w);
   how = c.path;
+  if (root) *root = std::move(c.c_final);
   return true;
 }
 
@@ -123,12 +124,36 @@ bool run_sequence(ContinuumProblem& companion, const std::vector<ContinuumProble
   copt.grid_sequencing = false;
   std::unique_ptr<ContinuumProblem> clock = t_steady_problem(companion, opt);
   std::string clock_path;
-  if (clock) {  // the companion by Newton alone; a coarser grid integrates for t_steady
-    NumericsOptions nopt = copt;
-    nopt.t_steady = false;
-    r = run_ladder(companion, nopt, progress_bar);
-    if (!r.newton.converged) return false;
-    if (!t_steady_from(*clock, copt, progress_bar, r, clock_path)) {
+  if (clock) {
+    // The coarser grid first: its ladder (warm-up, Newton, settling) gives t_steady and IS(t), and
+    // its root is the companion's Newton start (closer than the initial state: at high Peclet
+    // numbers Newton from the initial state fails on the companion, whose warm-up then took most
+    // of the run; validation/tumbler/NOTES.md, session 9).
+    ContinuumResult t_run;
+    std::vector<double> clock_root;
+    if (t_steady_from(*clock, copt, progress_bar, t_run, clock_path, &clock_root)) {
+      std::vector<double> c = companion.prolong(*clock, clock_root.data());
+      SteadyStats st;
+      std::string how;
+      if (c.size() == companion.system().size() && newton_from_guess(companion, opt, c, st, how)) {
+        r = std::move(t_run);
+        r.newton = st;
+        r.c_final = c;
+        r.steady_reached = true;
+        r.IS_steady = steady_IS(companion, c);
+        r.path = how + " from the root of grid " + std::to_string(clock->resolution());
+      } else {  // the companion by its own ladder, without time (t_steady is the clock's)
+        NumericsOptions nopt = copt;
+        nopt.t_steady = false;
+        r = run_ladder(companion, nopt, progress_bar);
+        if (!r.newton.converged) return false;
+        r.t = std::move(t_run.t), r.IS = std::move(t_run.IS), r.IS_normalized = std::move(t_run.IS_normalized);
+        r.residual = std::move(t_run.residual);
+        r.t_steady = t_run.t_steady, r.t_steady_bound = t_run.t_steady_bound, r.t_final = t_run.t_final, r.stats = t_run.stats;
+        r.t_steady_resolution = t_run.t_steady_resolution;
+        r.warnings.insert(r.warnings.end(), t_run.warnings.begin(), t_run.warnings.end());
+      }
+    } else {
       const std::string w = "grid " + std::to_string(clock->resolution()) +
                             " (t_steady) did not reach a steady state by Newton; the companion integrated instead";
       clock.reset();

@@ -31,6 +31,19 @@ constexpr double kNewtonBoundFactor = 10.0;
 constexpr double kSettleFraction = 0.01;
 // How many warm-up lengths of time integration may be spent to find when IS settles.
 constexpr int kSettleBudget = 10;
+// IS(t) must stay within the band for this fraction of a warm-up length (the tumbler: half a
+// revolution, about one circulation through layer and bed) after it enters it before t_steady is
+// accepted: stopping at the first sample inside (the end of a chunk) took a steep crossing into
+// the band for settling (density ratio 10 on 10 tubes; validation/tumbler/NOTES.md, session 9).
+constexpr double kSettleHold = 0.5;
+// Settling chunks (one warm-up length each) before the approach of IS(t) may end the integration
+// early: from then on, a chunk-mean distance to the steady IS that shrinks too slowly to reach the
+// band within the budget stops it (t_steady is then reported as a lower bound).
+constexpr int kSettleChunksBeforeCap = 2;
+// ... "too slowly": the geometric projection lies beyond this many times the budget. Not 1: the
+// approach accelerates near the band (nonlinear; size ratios 0.4-0.9 projected 40-62 s at 25 s
+// and entered the band at ~30 s, session 9), so a projection only rules out a stalled approach.
+constexpr double kSettleHopeless = 2.0;
 // Step budget of the pseudo-transient continuation.
 constexpr long kPseudoSteps = 5000;
 // From a prolonged or neighbouring root, Newton that has not converged in this many iterations
@@ -70,6 +83,15 @@ double settling_time(const std::vector<double>& t, const std::vector<double>& IS
     }
   }
   return t_in;
+}
+
+// Mean |IS - IS_steady| over the samples in (t0, t1].
+double mean_distance(const std::vector<double>& t, const std::vector<double>& IS, double IS_steady, double t0, double t1) {
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] > t0 && t[k] <= t1) sum += std::abs(IS[k] - IS_steady), ++n;
+  return n > 0 ? sum / n : NAN;
 }
 
 IntegratorOptions integrator_options(const ContinuumProblem& problem, const NumericsOptions& opt) {
@@ -334,14 +356,40 @@ void ContinuumRun::accept_steady(const std::vector<double>& c, double t_warm, co
   r_.IS_steady_normalized = I.normalized;
   r_.steady_reached = true;
   r_.t_steady = opt_.t_steady ? settling_time(r_.t, r_.IS, I.IS) : NAN;
-  for (int chunk = 1; opt_.t_steady && r_.t_steady < 0.0 && chunk < kSettleBudget && cv_.time() < horizon_; ++chunk) {
-    integrate(std::min(horizon_, cv_.time() + t_warm), false, 0.9, 0.9);
+  const double band = kSettleFraction * std::abs(I.IS);
+  double d_prev = NAN, projected = NAN;
+  bool hopeless = false;
+  const double hold = kSettleHold * t_warm;
+  auto confirmed = [&] { return r_.t_steady >= 0.0 && cv_.time() >= r_.t_steady + hold * (1 - 1e-12); };
+  for (int chunk = 1; opt_.t_steady && !confirmed() && chunk < kSettleBudget && cv_.time() < horizon_; ++chunk) {
+    const double t0 = cv_.time();
+    integrate(std::min(horizon_, r_.t_steady >= 0.0 ? r_.t_steady + hold : t0 + t_warm), false, 0.9, 0.9);
     r_.t_steady = settling_time(r_.t, r_.IS, I.IS);
+    // Still outside the band: project the approach of the chunk-mean distance |IS - IS_steady|
+    // geometrically; stop when it does not approach or would need more than the budget left.
+    // Only whole chunks are compared (a shorter one after IS left the band again is mostly ripple).
+    const bool whole = cv_.time() - t0 >= t_warm * (1 - 1e-9);
+    const double d = whole ? mean_distance(r_.t, r_.IS, I.IS, t0, cv_.time()) : NAN;
+    if (r_.t_steady < 0.0 && chunk >= kSettleChunksBeforeCap && d_prev > 0.0 && d > band) {
+      const double q = d / d_prev;
+      projected = q < 1.0 ? cv_.time() + t_warm * std::log(d / band) / std::log(1.0 / q) : INFINITY;
+      if (projected > kSettleHopeless * t_warm * kSettleBudget) hopeless = true;
+    }
+    d_prev = d;
+    if (hopeless) break;
   }
   if (opt_.t_steady && r_.t_steady < 0.0) {
+    r_.t_steady_bound = cv_.time();
     std::ostringstream w;
     w << "IS(t) was not within 1 % of the steady IS by t = " << cv_.time()
-      << " s of time integration; the steady IS is exact, the time to reach it is unknown";
+      << " s of time integration: t_steady > " << cv_.time() << " s (a lower bound; ";
+    if (std::isfinite(projected))
+      w << "the approach of the last revolutions projects about " << projected << " s";
+    else if (hopeless)
+      w << "IS(t) was not approaching the steady IS over the last revolution";
+    else
+      w << "the integration budget was spent";
+    w << "); the steady IS is exact";
     r_.warnings.push_back(w.str());
   }
   r_.t_final = cv_.time();
@@ -453,23 +501,28 @@ bool newton_from_guess(ContinuumProblem& p, const NumericsOptions& opt, std::vec
   };
   how = first_order ? "KINSOL Newton-Krylov (first-order preconditioner)" : "KINSOL Newton-Krylov";
   if (opt.newton_krylov && attempt(1, kGuessIters, true)) return true;
+  // Where Newton-Krylov fails (high Peclet numbers: the limiters' kinks), the smooth first-order
+  // variant from the same guess, then the scheme from its root (the ladder's continuation, without
+  // the time integration), before exact and frozen Newton from the guess: at size ratio 0.3 these
+  // two each ran their 40 iterations without converging before the continuation did (28 tubes:
+  // 143 -> 71 iterations; validation/tumbler/NOTES.md, session 9).
+  if (p.set_low_order(true)) {
+    c = guess;
+    const bool low = attempt(1, SteadyOptions{}.max_iters);
+    p.set_low_order(false);
+    if (low) {
+      const std::vector<double> low_root = c;
+      how = "KINSOL Newton from the first-order scheme's steady state (itself by Newton from the same start)";
+      if (attempt(1)) return true;
+      c = low_root;
+      if (attempt(5)) return true;
+    }
+  }
   c = guess;
   how = "KINSOL exact Newton";
   if (attempt(1)) return true;
   c = guess;  // limiter kinks: a Jacobian frozen over a few iterations often does not cycle
   how = "KINSOL Newton with the Jacobian refreshed every 5 iterations";
-  if (attempt(5)) return true;
-  // The smooth first-order variant from the same guess, then the scheme from its root (the
-  // ladder's continuation, without the time integration).
-  if (!p.set_low_order(true)) return false;
-  c = guess;
-  const bool low = attempt(1, SteadyOptions{}.max_iters);
-  p.set_low_order(false);
-  if (!low) return false;
-  const std::vector<double> low_root = c;
-  how = "KINSOL Newton from the first-order scheme's steady state (itself by Newton from the same start)";
-  if (attempt(1)) return true;
-  c = low_root;
   return attempt(5);
 }
 

@@ -40,6 +40,9 @@ struct ContinuumResult {
   // s. Time path: first time the steady test held. Newton path: first time after which IS(t) of
   // the warm-up stays within 1 % of the steady IS (-1: not within by the end of the warm-up).
   double t_steady = 0.0;
+  // Newton path, t_steady wanted but IS(t) not within 1 % by the end of the integration (t_steady
+  // < 0): that time, a lower bound of t_steady (the warning says why it stopped). NaN otherwise.
+  double t_steady_bound = NAN;
   double t_final = 0.0;   // s
   Plateau plateau;        // flat part of IS(t)
   Plateau plateau_normalized;

@@ -85,19 +85,28 @@ TEST(GridSequencing, AccuracyPicksAGridThatMeetsIt) {
 }
 
 TEST(GridSequencing, ExtremesReachTheNewtonPathWithoutTimeIntegration) {
-  // Size ratio 0.2 and 0.9 (rheology-size, layer Pe up to ~1e4) and density ratio 20: the
-  // steady state comes from Newton on every grid; no fallback to the time path, and the root is
-  // bounded and conservative. The path is asserted, not the time (validation/tumbler/NOTES.md).
-  for (const auto& extra : std::vector<std::string>{"species2.d=0.6e-3", "species2.d=2.7e-3", "species1.rho=395"}) {
+  // Every size ratio 0.2 ... 0.9 (rheology-size, layer Pe up to ~1e4) and density ratios 1 ... 20,
+  // the default path with t_steady: the steady state comes from Newton on every grid; no fallback
+  // to the time path, and the root is bounded and conservative. The path is asserted, not the time
+  // (validation/tumbler/NOTES.md, session 9). t_steady is either found or reported as a lower bound.
+  std::vector<std::string> cases;
+  for (int k = 2; k <= 9; ++k) cases.push_back("species2.d=" + std::to_string(0.3 * k) + "e-3");
+  for (int q : {1, 2, 5, 10, 20}) cases.push_back("species1.rho=" + std::to_string(7900.0 / q));
+  for (const auto& extra : cases) {
     auto L = load_main({extra});
     const auto r = run_continuum(*L->problem, L->numerics);
-    std::printf("%s: %s\n", extra.c_str(), r.path.c_str());
+    std::printf("%s: t_steady %.3f (bound %.3f); %s\n", extra.c_str(), r.t_steady, r.t_steady_bound, r.path.c_str());
     ASSERT_TRUE(r.newton.converged) << extra << ": " << r.newton.message;
     EXPECT_EQ(r.path.rfind("grid sequencing", 0), 0u) << r.path;
     EXPECT_EQ(r.path.find("time integration to steady state"), std::string::npos) << r.path;
+    EXPECT_EQ(r.path.find("pseudo-transient"), std::string::npos) << r.path;
+    ASSERT_EQ(r.grids.size(), 2u) << r.path;
+    EXPECT_EQ(r.grids.back().resolution, 28u);
     EXPECT_LT(r.mass_error, 1e-12);
     EXPECT_GE(r.c_min, -1e-12);
     EXPECT_LE(r.c_max, 1.0 + 1e-12);
+    if (r.t_steady < 0.0) EXPECT_GT(r.t_steady_bound, 0.0) << extra;  // not settled: a lower bound is reported
+    else EXPECT_TRUE(std::isnan(r.t_steady_bound)) << extra;
   }
 }
 
@@ -150,12 +159,15 @@ TEST(GridSequencing, ContinuationFromANeighbourGivesTheIndependentRoot) {
   EXPECT_EQ(cont.t_steady, alone.t_steady);  // t_steady comes from the same companion run
 }
 
-TEST(GridSequencing, TSteadyFromTheTenTubeGridMatchesTheCaseGridsOwnIntegration) {
+TEST(GridSequencing, TSteadyFromTheTenTubeGridMatchesTheCaseGridsLongIntegration) {
   // The default (dem-fit) drum: t_steady comes from the time integration of a 10-tube grid
   // (TumblerProblem::t_steady_resolution) while the steady IS comes from Newton on 14 and 28.
-  // Against the case grid's own time integration (no sequencing: warm-up and settling on 28),
-  // t_steady is within the 5 % asked of it (measured 0.0 / 0.45 / 1.1 %, validation/tumbler/NOTES.md,
-  // session 7); the steady IS is the same root either way.
+  // Reference: the case grid (28 tubes) integrated to t = 60 s with IS(t) after every step, and
+  // the first time after which that series stays within 1 % of the 28-tube root (the definition
+  // of t_steady, over the whole 60 s rather than half a revolution past the entry). Measured
+  // -0.0 / +1.2 / +1.4 % (validation/tumbler/NOTES.md, session 9); 5 % is the accuracy asked of
+  // the estimate. Not on the thesis set at density ratio >= 2, where the 10-tube estimate is off
+  // by -15 % and more (the notes' table): the test is not meant to hide that.
   auto load = [](std::vector<std::string> sets) {
     std::vector<Override> o;
     for (const auto& s : sets) o.push_back(parse_override(s));
@@ -164,15 +176,24 @@ TEST(GridSequencing, TSteadyFromTheTenTubeGridMatchesTheCaseGridsOwnIntegration)
   for (const auto& extra : std::vector<std::string>{"geometry.fill=0.5", "geometry.fill=0.3", "flow.rpm=6"}) {
     auto L = load({extra});
     const auto r = run_continuum(*L->problem, L->numerics);
-    auto Lr = load({extra, "numerics.grid_sequencing=false"});
+    auto Lr = load({extra, "numerics.grid_sequencing=false", "numerics.t_end=60"});
     const auto ref = run_continuum(*Lr->problem, Lr->numerics);
-    ASSERT_TRUE(r.newton.converged && ref.newton.converged) << extra;
+    ASSERT_TRUE(r.newton.converged) << extra;
     EXPECT_EQ(r.t_steady_resolution, 10u) << r.path;
     EXPECT_NE(r.path.find("t_steady and IS(t) from grid 10"), std::string::npos) << r.path;
-    ASSERT_GT(ref.t_steady, 0.0) << extra;
-    EXPECT_NEAR(r.t_steady, ref.t_steady, 0.05 * ref.t_steady) << extra;
-    EXPECT_NEAR(r.IS_steady, ref.IS_steady, 1e-6) << extra;
-    std::printf("%s: t_steady %.4f s (grid 10) vs %.4f s (grid 28)\n", extra.c_str(), r.t_steady, ref.t_steady);
+    ASSERT_GE(ref.t.size(), 600u) << "the reference samples IS(t) after every step (steps <= 0.1 s)";
+    const double band = 0.01 * r.IS_steady;
+    double t_ref = -1.0;
+    for (std::size_t k = 0; k < ref.t.size(); ++k)
+      if (std::abs(ref.IS[k] - r.IS_steady) <= band) {
+        if (t_ref < 0.0) t_ref = ref.t[k];
+      } else {
+        t_ref = -1.0;
+      }
+    ASSERT_GT(t_ref, 0.0) << extra << ": the 28-tube series is not within 1 % of its root by 60 s";
+    ASSERT_LT(t_ref, 45.0) << extra << ": settled too late for a 60 s reference to confirm it";
+    EXPECT_NEAR(r.t_steady, t_ref, 0.05 * t_ref) << extra;
+    std::printf("%s: t_steady %.4f s (grid 10) vs %.4f s (grid 28 over 60 s)\n", extra.c_str(), r.t_steady, t_ref);
   }
 }
 

@@ -163,11 +163,67 @@ int extremes_table(int repeats, const std::vector<std::string>& extra) {
   return 0;
 }
 
+// First time after which IS(t) stays within `band` (relative) of IS_root over the whole series;
+// -1 if the last sample is outside.
+double settle_over(const std::vector<double>& t, const std::vector<double>& IS, double IS_root, double band = 0.01) {
+  double t_in = -1.0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (std::abs(IS[k] - IS_root) <= band * std::abs(IS_root)) {
+      if (t_in < 0.0) t_in = t[k];
+    } else {
+      t_in = -1.0;
+    }
+  return t_in;
+}
+
+// `tsteady repeats horizon sets... [; sets...]`: for each case (sets separated by `;`), t_steady of
+// the default run (the cheap estimate) against the settling time of long time integrations
+// (numerics.t_end = horizon, IS(t) after every step) on 10 tubes and on the case grid, each
+// measured against the Newton root of its own grid over the whole series.
+struct LongSeries {
+  std::vector<double> t, IS;
+};
+LongSeries long_series(const std::vector<std::string>& sets) {
+  std::vector<Override> o;
+  for (const auto& s : sets) o.push_back(parse_override(s));
+  auto L = load_continuum_case(RawCase::from_file(resolve_case_path("tumbler")), o);
+  const ContinuumResult r = run_continuum_case(*L);
+  return {r.t, r.IS};
+}
+int tsteady_table(double horizon, const std::vector<std::string>& args) {
+  std::vector<std::vector<std::string>> cases(1);
+  for (const auto& a : args)
+    if (a == ";") cases.emplace_back();
+    else cases.back().push_back(a);
+  std::printf("| case | estimate t_steady (s) | CPU (s) | 10 tubes over %.0f s | case grid over %.0f s | estimate / case grid - 1 |\n|---|---|---|---|---|---|\n",
+              horizon, horizon);
+  for (const auto& sets : cases) {
+    const Run est = run("tumbler", sets);
+    auto with = [&](std::vector<std::string> extra) {
+      std::vector<std::string> s = sets;
+      s.insert(s.end(), extra.begin(), extra.end());
+      return s;
+    };
+    const Run root10 = run("tumbler", with({"numerics.cells_across=10", "numerics.grid_sequencing=false", "numerics.t_steady=none"}));
+    const LongSeries s10 = long_series(with({"numerics.cells_across=10", "numerics.grid_sequencing=false",
+                                             "numerics.t_end=" + std::to_string(horizon)}));
+    const LongSeries sM = long_series(with({"numerics.grid_sequencing=false", "numerics.t_end=" + std::to_string(horizon)}));
+    const double t10 = settle_over(s10.t, s10.IS, root10.IS), tM = settle_over(sM.t, sM.IS, est.IS);
+    std::string label;
+    for (const auto& x : sets) label += (label.empty() ? "" : " ") + x;
+    std::printf("| `%s` | %.3f | %.4f | %.3f | %.3f | %+.1f %% |\n", label.c_str(), est.t_steady, est.cpu, t10, tM,
+                100.0 * (est.t_steady / tM - 1.0));
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string out = argc > 1 ? argv[1] : "speed_accuracy";
   const int repeats = argc > 2 ? std::max(3, std::atoi(argv[2])) : 5;
+  if (argc > 4 && std::string(argv[3]) == "tsteady") return tsteady_table(std::atof(argv[4]), {argv + 5, argv + argc});
   if (argc > 3 && std::string(argv[3]) == "extremes") return extremes_table(repeats, {argv + 4, argv + argc});
   if (argc > 3 && std::string(argv[3]) == "one") {  // one configuration: --set overrides after `one`
     std::vector<std::string> sets(argv + 4, argv + argc);
