@@ -38,6 +38,10 @@ Schema dem_schema(const std::string& scene, const std::string& bridge_law, const
   s.add(string_key("dem.thread_policy", std::string("adaptive"), {"adaptive", "fixed"},
                    "adaptive: up to the OpenMP thread count, but one thread while the machine has no idle core "
                    "(load average, checked every second; results do not depend on it); fixed: always that count"));
+  s.add(string_key("dem.force_pass", std::string("owner"), {"owner", "slots"},
+                   "threaded force pass: owner (each thread owns a range of particles and sums most of them "
+                   "in its own pair loop) or slots (every particle summed from the pair slots after a barrier, "
+                   "the pass before session 9, kept for A/B timing); the same bits either way"));
   if (BridgeLawRegistry::instance().contains(bridge_law))
     s.add_params("bridge", BridgeLawRegistry::instance().get(bridge_law).params);
   if (NormalLawRegistry::instance().contains(normal_law) && !NormalLawRegistry::instance().get(normal_law).params.empty()) {
@@ -84,6 +88,7 @@ EngineConfig engine_config_from(const Case& c) {
   cfg.dt = c.real("dem.dt");
   cfg.skin = c.real("dem.skin");
   cfg.adapt_threads = c.str("dem.thread_policy") == "adaptive";
+  cfg.owner_computes = c.str("dem.force_pass") == "owner";
   cfg.normal_law = c.str("dem.normal_law");
   cfg.tangential_law = c.str("dem.tangential_law");
   cfg.bridge_law = c.str("dem.bridge_law") == "none" ? "" : c.str("dem.bridge_law");

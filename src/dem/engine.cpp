@@ -69,6 +69,7 @@ Engine::Engine(const Domain& domain, std::vector<Material> materials, EngineConf
   if (!cfg_.bridge_law.empty())
     bridge_ = BridgeLawRegistry::instance().create(cfg_.bridge_law, cfg_.bridge_params);
   kernel_ = normal_->make_kernel(*tangential_);
+  prof_.on = PhaseProfile::enabled_by_env();
 }
 
 Engine::~Engine() = default;
@@ -223,6 +224,14 @@ void Engine::adapt_skin() {
 
 void Engine::rebuild_neighbours() {
   const auto t0 = Clock::now();
+  double c0 = prof_.on ? PhaseProfile::thread_cpu() : 0.0;  // start of a serial stretch
+  auto serial_end = [&] {
+    if (prof_.on) prof_.serial[PhaseProfile::kBuildSerial] += PhaseProfile::thread_cpu() - c0;
+  };
+  auto serial_begin = [&] {
+    if (prof_.on) c0 = PhaseProfile::thread_cpu();
+  };
+  if (prof_.on) ++prof_.rebuilds;
   adapt_skin();
   const std::size_t n = x_.size();
   std::vector<std::int32_t>& body = body_;
@@ -233,7 +242,9 @@ void Engine::rebuild_neighbours() {
   }
   choose_threads();
   NeighbourList fresh = std::move(spare_);  // reuses the cached cell stencil and the buffers
-  fresh.build(domain_, x_, r_, body, skin_ + rupture_max_, threads_);
+  serial_end();
+  fresh.build(domain_, x_, r_, body, skin_ + rupture_max_, threads_, prof_.on ? &prof_ : nullptr);
+  serial_begin();
   // Carry history over: both lists are sorted by (i, j), so a per-i merge finds surviving pairs.
   // The previous history buffer is reused (with headroom, so that a steady state does not allocate).
   PairHistories& nh = hist_spare_;
@@ -242,15 +253,27 @@ void Engine::rebuild_neighbours() {
   reserve_with_headroom(pair_c_, fresh.size());
   nh.assign_zero(fresh.size());
   if (nl_.start.size() == n + 1) {
-#pragma omp parallel for schedule(static) num_threads(threads_) if (n >= kParallelMin && threads_ > 1)
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint32_t o = nl_.start[i];
-      const std::uint32_t oe = nl_.start[i + 1];
-      for (std::uint32_t k = fresh.start[i]; k < fresh.start[i + 1]; ++k) {
-        while (o < oe && nl_.pj[o] < fresh.pj[k]) ++o;
-        if (o < oe && nl_.pj[o] == fresh.pj[k]) nh.copy(k, hist_, o);
-      }
+    const bool par = n >= kParallelMin && threads_ > 1;
+    serial_end();
+    if (prof_.on && par) {
+      ++prof_.regions;
+      ++prof_.barriers;
     }
+#pragma omp parallel num_threads(threads_) if (par)
+    {
+      const double w0 = prof_.on ? PhaseProfile::thread_cpu() : 0.0;
+#pragma omp for schedule(static) nowait
+      for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t o = nl_.start[i];
+        const std::uint32_t oe = nl_.start[i + 1];
+        for (std::uint32_t k = fresh.start[i]; k < fresh.start[i + 1]; ++k) {
+          while (o < oe && nl_.pj[o] < fresh.pj[k]) ++o;
+          if (o < oe && nl_.pj[o] == fresh.pj[k]) nh.copy(k, hist_, o);
+        }
+      }
+      if (prof_.on) prof_.add_work(PhaseProfile::kMerge, PhaseProfile::thread_id(), w0);
+    }
+    serial_begin();
   }
   spare_ = std::move(nl_);
   nl_ = std::move(fresh);
@@ -258,9 +281,57 @@ void Engine::rebuild_neighbours() {
   pair_f_.assign(nl_.size(), Vec3{});
   pair_c_.assign(nl_.size(), Vec3{});
   mark_wall_neighbours(skin_ + rupture_max_);
+  if (cfg_.owner_computes) partition_owners(threads_);
   x_build_ = x_;
   ++rebuilds_;
+  serial_end();
   timers_.neighbour += seconds_since(t0);
+}
+
+// Owner-computes ranges for `parts` threads: contiguous particle ranges of about equal cost,
+// counting a listed pair as 1, a pair touching at the last pass as 2 more (the force arithmetic),
+// a particle as 2 (its walls and kick) and a free one 1 more (its drift). A particle with a
+// partner owned by a lower range is shared: its sum waits for the barrier, and the shared
+// particles are then split evenly over the threads. Only the thread count and the list decide
+// the ranges (no timing), so they are reproducible; the bits do not depend on them at all.
+void Engine::partition_owners(int parts) {
+  const std::size_t n = x_.size();
+  parts = std::max(1, parts);
+  own_.assign(static_cast<std::size_t>(parts) + 1, 0);
+  shared_start_.assign(static_cast<std::size_t>(parts) + 1, 0);
+  shared_flag_.assign(n, 0);
+  shared_.clear();
+  if (n == 0 || parts == 1) {
+    own_[1] = static_cast<std::uint32_t>(n);
+    shared_start_[1] = 0;
+    return;
+  }
+  auto cost = [&](std::size_t i) {
+    double c = (motion_[i] == static_cast<std::uint8_t>(Motion::Free) ? 3.0 : 2.0) +
+               (nl_.start[i + 1] - nl_.start[i]);
+    for (std::uint32_t k = nl_.start[i]; k < nl_.start[i + 1]; ++k)
+      c += (hist_.flags[k] & ContactHistory::kTouching) ? 2.0 : 0.0;
+    return c;
+  };
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) total += cost(i);
+  double acc = 0.0;
+  int t = 1;
+  for (std::size_t i = 0; i < n && t < parts; ++i) {
+    acc += cost(i);
+    while (t < parts && acc >= total * t / parts) own_[t++] = static_cast<std::uint32_t>(i + 1);
+  }
+  for (; t <= parts; ++t) own_[t] = static_cast<std::uint32_t>(n);
+  if (shared_.capacity() < n) shared_.reserve(n);  // at most every particle: no allocation later
+  for (int q = 0; q < parts; ++q) {
+    shared_start_[q] = static_cast<std::uint32_t>(shared_.size());
+    for (std::uint32_t p = own_[q]; p < own_[q + 1]; ++p)
+      if (nl_.jstart[p] < nl_.jstart[p + 1] && nl_.pi[nl_.jpairs[nl_.jstart[p]]] < own_[q]) {
+        shared_.push_back(p);
+        shared_flag_[p] = 1;
+      }
+  }
+  shared_start_[parts] = static_cast<std::uint32_t>(shared_.size());
 }
 
 // A wall's gap follows a particle continuously only if the wall looks the same along every
@@ -345,15 +416,40 @@ bool Engine::integrate_first_half() {
   };
   DisplacementBound moved;
   if (n >= kParallelMin && threads_ > 1) {
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(merge_bound : moved)
-    for (std::size_t i = 0; i < n; ++i) drift(i, moved);
+    if (prof_.on) {
+      ++prof_.regions;
+      ++prof_.barriers;
+    }
+    // With the owner-computes force pass, each thread drifts the particles it owns (and kicked
+    // at the end of the last force pass), so their lines stay in its core's cache.
+    const bool owned = cfg_.owner_computes && own_.size() == static_cast<std::size_t>(threads_) + 1;
+#pragma omp parallel num_threads(threads_) reduction(merge_bound : moved)
+    {
+      const double w0 = prof_.on ? PhaseProfile::thread_cpu() : 0.0;
+      if (owned) {
+        int team = 1;
+#ifdef _OPENMP
+        team = omp_get_num_threads();
+#endif
+        for (int part = PhaseProfile::thread_id(); part < threads_; part += team)
+          for (std::size_t i = own_[part]; i < own_[part + 1]; ++i) drift(i, moved);
+      } else {
+#pragma omp for schedule(static) nowait
+        for (std::size_t i = 0; i < n; ++i) drift(i, moved);
+      }
+      if (prof_.on) prof_.add_work(PhaseProfile::kDrift, PhaseProfile::thread_id(), w0);
+    }
   } else {
+    const double w0 = prof_.on ? PhaseProfile::thread_cpu() : 0.0;
     for (std::size_t i = 0; i < n; ++i) drift(i, moved);
+    if (prof_.on) prof_.add_work(PhaseProfile::kDrift, 0, w0);
   }
+  const double c0 = prof_.on ? PhaseProfile::thread_cpu() : 0.0;
   update_prescribed();
   for (const auto& members : group_members_)
     for (int p : members) moved.add(displacement_since_build(static_cast<std::size_t>(p)));
   if (has_frozen_) moved.add(Vec3{});
+  if (prof_.on) prof_.serial[PhaseProfile::kStepSerial] += PhaseProfile::thread_cpu() - c0;
   return !moved.within(skin_, !walls_.empty());
 }
 
@@ -377,7 +473,12 @@ void Engine::step() {
   if (rebuild) rebuild_neighbours();
   compute_forces(dt_, 0.5 * dt_);
   t0 = Clock::now();
+  const double c0 = prof_.on ? PhaseProfile::thread_cpu() : 0.0;
   integrate_driven_bodies();
+  if (prof_.on) {
+    prof_.serial[PhaseProfile::kStepSerial] += PhaseProfile::thread_cpu() - c0;
+    ++prof_.steps;
+  }
   timers_.integrate += seconds_since(t0);
   time_ += dt_;
   ++step_;

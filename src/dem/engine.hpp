@@ -17,6 +17,7 @@
 #include "dem/contact_law.hpp"
 #include "dem/displacement_bound.hpp"
 #include "dem/neighbour.hpp"
+#include "dem/phase_profile.hpp"
 #include "dem/thread_budget.hpp"
 #include "dem/vec3.hpp"
 
@@ -118,6 +119,12 @@ struct EngineConfig {
   // Use one thread while the machine has no idle core (ThreadBudget); results are the same bits
   // for any thread count, so this only changes the speed.
   bool adapt_threads = false;
+  // Threaded force pass: each thread owns a contiguous range of particles and the pairs whose
+  // first particle it owns, accumulates its own particles directly and sums only the particles
+  // with a partner in a lower range from the pair slots (owner_computes = true); or every
+  // particle is summed from the slots after a barrier (false, the pass before session 9). The
+  // same bits either way, and the same as one thread.
+  bool owner_computes = true;
 };
 
 
@@ -208,7 +215,12 @@ class Engine {
     double force_passes = 0, force_pass_threads = 0;  // mean threads = ratio
   };
   const Timers& timers() const { return timers_; }
-  void reset_timers() { timers_ = {}; }
+  void reset_timers() {
+    timers_ = {};
+    prof_.reset();
+  }
+  // Per-phase work (dem/phase_profile.hpp), collected only with SEGFLOW_DEM_PROFILE set.
+  const PhaseProfile& profile() const { return prof_; }
 
   // --- checkpoint support (see checkpoint.hpp) ---
   struct State;  // everything needed to continue bit-for-bit
@@ -288,7 +300,14 @@ class Engine {
   // when its pair interacts or stops interacting): force on i (j gets -f), N, and c = n x F_t
   // (torque on i is R_i c and on j is R_j c; stored by the threaded path only).
   std::vector<Vec3> pair_f_, pair_c_;
-  std::vector<Vec3> acc_f_, acc_c_;     // serial path
+  std::vector<Vec3> acc_f_, acc_c_;     // serial and owner-computes paths
+  // Owner-computes partition of the threaded force pass (set at each rebuild): thread t owns
+  // particles [own_[t], own_[t+1]) and the pairs whose first particle it owns; its particles with
+  // a partner owned by a lower thread are listed in shared_[shared_start_[t] ..] and summed from
+  // the pair slots after the barrier (shared_flag_ = 1), the others straight from its own pairs.
+  std::vector<std::uint32_t> own_, shared_start_, shared_;
+  std::vector<std::uint8_t> shared_flag_;
+  void partition_owners(int parts);
 
   int threads_ = 1;             // threads of the force pass and the neighbour build
   double threads_checked_ = -1.0;  // steady-clock time of the last choose_threads, s
@@ -302,6 +321,7 @@ class Engine {
   bool initialized_ = false;
   TimeStep ts_;
   Timers timers_;
+  PhaseProfile prof_;
 };
 
 struct Engine::State {

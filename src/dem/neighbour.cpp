@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "dem/phase_profile.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -29,7 +30,8 @@ void NeighbourList::index_by_second(std::size_t n) {
 
 void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
                           const std::vector<double>& r, const std::vector<std::int32_t>& body,
-                          double reach, int threads) {
+                          double reach, int threads, PhaseProfile* prof) {
+  double c0 = prof ? PhaseProfile::thread_cpu() : 0.0;  // start of the serial stretch
   const std::size_t n = x.size();
   double rmax = 0.0;
   for (double ri : r) rmax = std::max(rmax, ri);
@@ -122,6 +124,13 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
     tpi_.resize(nthreads);
     tpj_.resize(nthreads);
   }
+  if (prof) {
+    prof->serial[PhaseProfile::kBuildSerial] += PhaseProfile::thread_cpu() - c0;
+    if (nthreads > 1) {
+      ++prof->regions;
+      ++prof->barriers;
+    }
+  }
   // Half stencil: every unordered pair of neighbouring cells {c, cc} is scanned once, from the
   // lower cell (cc > c), and a cell with itself once (t > s); a candidate pair costs one distance
   // test and no index comparison. The pairs come out in cell order and are sorted by (i, j) below.
@@ -146,7 +155,11 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
       lo.push_back(std::min(i, j));
       hi.push_back(std::max(i, j));
     };
-#pragma omp for schedule(static)
+    const double w0 = prof ? PhaseProfile::thread_cpu() : 0.0;
+    // Dynamic chunks: cells are not equally full (a compressed box leaves its top cells empty;
+    // static halves measured 52 against 26 us per step of scan on the benchmark box). The scan
+    // order does not reach the list, which sort_pairs orders by (i, j).
+#pragma omp for schedule(dynamic, 32) nowait
     for (std::size_t c = 0; c < ncell; ++c) {
       const std::uint32_t s0 = cell_start[c], s1 = cell_start[c + 1];
       if (s0 == s1) continue;
@@ -160,13 +173,15 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
           for (std::uint32_t t = t0; t < t1; ++t) test(s, t);
       }
     }
+    if (prof) prof->add_work(PhaseProfile::kScan, tid, w0);
   }
-  sort_pairs(n, nthreads);
+  sort_pairs(n, nthreads, prof);
 }
 
 // Counting sort of the scanned pairs by first particle, then each row by second particle: the
 // list order (i, j) is then the same for any thread count and any scan order.
-void NeighbourList::sort_pairs(std::size_t n, int nthreads) {
+void NeighbourList::sort_pairs(std::size_t n, int nthreads, PhaseProfile* prof) {
+  double c0 = prof ? PhaseProfile::thread_cpu() : 0.0;
   start.assign(n + 1, 0);
   std::size_t total = 0;
   for (int t = 0; t < nthreads; ++t) {
@@ -182,7 +197,17 @@ void NeighbourList::sort_pairs(std::size_t n, int nthreads) {
     const auto& hi = tpj_[t];
     for (std::size_t k = 0; k < lo.size(); ++k) pj[fill_[lo[k]]++] = hi[k];
   }
-#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1)
+  if (prof) {
+    prof->serial[PhaseProfile::kBuildSerial] += PhaseProfile::thread_cpu() - c0;
+    if (nthreads > 1) {
+      ++prof->regions;
+      ++prof->barriers;
+    }
+  }
+#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
+  {
+  const double w0 = prof ? PhaseProfile::thread_cpu() : 0.0;
+#pragma omp for schedule(static) nowait
   for (std::size_t i = 0; i < n; ++i) {
     const auto b = pj.begin() + start[i], e = pj.begin() + start[i + 1];
     for (auto k = b; k != e; ++k) {  // insertion sort: rows hold a few to a few tens of pairs
@@ -193,7 +218,11 @@ void NeighbourList::sort_pairs(std::size_t n, int nthreads) {
     }
     std::fill(pi.begin() + start[i], pi.begin() + start[i + 1], static_cast<std::uint32_t>(i));
   }
+  if (prof) prof->add_work(PhaseProfile::kRowSort, PhaseProfile::thread_id(), w0);
+  }
+  c0 = prof ? PhaseProfile::thread_cpu() : 0.0;
   index_by_second(n);
+  if (prof) prof->serial[PhaseProfile::kBuildSerial] += PhaseProfile::thread_cpu() - c0;
 }
 
 }  // namespace segflow::dem

@@ -10,6 +10,8 @@
 
 namespace segflow::dem {
 
+struct PhaseProfile;
+
 // Loops shorter than this run serially: for a handful of particles an OpenMP fork/join costs
 // more than the work (and results do not depend on the thread count either way).
 inline constexpr std::size_t kParallelMin = 256;
@@ -44,7 +46,8 @@ struct NeighbourList {
   // `body[i]` = -1 for a free particle; particles sharing another value (all frozen ones, or one
   // prescribed group) never move relative to each other, so their pairs are left out.
   void build(const Domain& dom, const std::vector<Vec3>& x, const std::vector<double>& r,
-             const std::vector<std::int32_t>& body, double reach, int threads = 1);
+             const std::vector<std::int32_t>& body, double reach, int threads = 1,
+             PhaseProfile* prof = nullptr);  // prof: per-phase work (dem/phase_profile.hpp)
   void index_by_first(std::size_t n);   // fills start from pi
   void index_by_second(std::size_t n);  // fills jstart/jpairs from pj
 
@@ -62,7 +65,7 @@ struct NeighbourList {
   std::vector<Packed> packed_;
   std::vector<std::int32_t> packed_body_;
   std::vector<std::vector<std::uint32_t>> tpi_, tpj_;  // scanned pairs (lower, higher index) per thread
-  void sort_pairs(std::size_t n, int nthreads);  // fills pi, pj, start from tpi_/tpj_
+  void sort_pairs(std::size_t n, int nthreads, PhaseProfile* prof);  // pi, pj, start from tpi_/tpj_
 };
 
 }  // namespace segflow::dem

@@ -36,6 +36,13 @@ class ForceKernel {
 
 namespace kernel_detail {
 
+// Size v to n elements, growing the capacity with headroom (no allocation in a steady state).
+template <class T>
+void reserve_with_headroom_n(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 4);
+  v.resize(n);
+}
+
 using Clock = std::chrono::steady_clock;
 inline double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -156,18 +163,22 @@ class PairKernel final : public ForceKernel {
       // One thread: accumulate straight into the particles. Pairs are sorted by (i, j), so every
       // particle receives its terms in ascending partner order: the same additions, in the same
       // order, as the threaded reduction below, hence the same bits.
+      PhaseProfile& prof = e.prof_;
+      double w0 = prof.on ? PhaseProfile::thread_cpu() : 0.0;
       e.acc_f_.assign(n, Vec3{});
       e.acc_c_.assign(n, Vec3{});
       Vec3* acc_f = e.acc_f_.data();
       Vec3* acc_c = e.acc_c_.data();
       const std::uint32_t* pi = e.nl_.pi.data();
       const std::uint32_t* pj = e.nl_.pj.data();
+      std::size_t touched = 0;
       if (!e.bridge_) {
-        dry_block<true>(view, e, 0, np, hist_dt, acc_f, acc_c);
+        touched = dry_block<Acc::kSerial>(view, e, 0, np, hist_dt, Sink{acc_f, acc_c, 0});
       } else {
         for (std::size_t k = 0; k < np; ++k) {
           Vec3 f, c;
           if (!pair<false>(view, e, k, hist_dt, f, c)) continue;
+          ++touched;
           const std::uint32_t i = pi[k], j = pj[k];
           acc_f[i] += f;
           acc_c[i] += c;
@@ -175,35 +186,173 @@ class PairKernel final : public ForceKernel {
           acc_c[j] += c;
         }
       }
+      if (prof.on) {
+        prof.add_work(PhaseProfile::kPairs, 0, w0);
+        prof.pairs[0] += static_cast<long>(np);
+        prof.touching[0] += static_cast<long>(touched);
+        prof.particles[0] += static_cast<long>(n);
+        w0 = PhaseProfile::thread_cpu();
+      }
       e.timers_.pair_forces += seconds_since(t0);
       t0 = Clock::now();
       for (std::size_t i = 0; i < n; ++i) finish(i, acc_f[i], acc_c[i]);
-    } else {
-      // One parallel region: pair terms into per-pair slots, a barrier, then each particle sums
-      // its slots in a fixed order (pairs where it is second, ascending partner, then first).
-      // A slot of a pair that does not interact holds zeros, so every slot can be summed.
+      if (prof.on) prof.add_work(PhaseProfile::kFinish, 0, w0);
+    } else if (e.cfg_.owner_computes && e.own_.size() == static_cast<std::size_t>(nthreads) + 1) {
+      // Owner computes (Engine::partition_owners): part t owns particles [own[t], own[t+1]) and
+      // the pairs whose first particle it owns, [start[own[t]], start[own[t+1]]). It accumulates
+      // its pairs into acc in pair order, as the one-thread path does, except for a second body
+      // of a higher part, which has its slot only. A particle whose partners all belong to the
+      // same part (not shared) then has its complete sum, in the one-thread order, as soon as the
+      // part's pairs are done, and is finished (walls, kick) before the barrier. A shared
+      // particle has partners of a lower part: after the barrier its owner sums its slots in the
+      // fixed order of the slot path below. Only shared particles are read by another part's
+      // pairs, so kicking the others before the barrier changes no pair's input.
+      PhaseProfile& prof = e.prof_;
+      if (prof.on) {
+        ++prof.regions;
+        prof.barriers += 2;
+      }
+      reserve_with_headroom_n(e.acc_f_, n);
+      reserve_with_headroom_n(e.acc_c_, n);
+      Vec3* acc_f = e.acc_f_.data();
+      Vec3* acc_c = e.acc_c_.data();
+      const std::uint32_t* own = e.own_.data();
+      const std::uint32_t* sh_start = e.shared_start_.data();  // [nthreads]: all shared particles
+      const std::uint32_t* shared = e.shared_.data();
+      const std::uint8_t* is_shared = e.shared_flag_.data();
+      const std::uint32_t* start = e.nl_.start.data();
+      const std::uint32_t* jstart = e.nl_.jstart.data();
+      const std::uint32_t* jpairs = e.nl_.jpairs.data();
+      const Vec3* pf = e.pair_f_.data();
+      const Vec3* pc = e.pair_c_.data();
 #pragma omp parallel num_threads(nthreads)
       {
-        if (!e.bridge_) {
-          const std::size_t nb = (np + kBlock - 1) / kBlock;
-#pragma omp for schedule(static)
-          for (std::size_t b = 0; b < nb; ++b)
-            dry_block<false>(view, e, b * kBlock, std::min(np, (b + 1) * kBlock), hist_dt, nullptr, nullptr);
-        } else {
-#pragma omp for schedule(static)
-          for (std::size_t k = 0; k < np; ++k) {
-            Vec3 f, c;
-            pair<true>(view, e, k, hist_dt, f, c);
+        const int tid = PhaseProfile::thread_id();
+        int team = 1;
+#ifdef _OPENMP
+        team = omp_get_num_threads();
+#endif
+        const int pt = tid % PhaseProfile::kMaxThreads;
+        double w0 = prof.on ? PhaseProfile::thread_cpu() : 0.0;
+        std::size_t listed = 0, touched = 0, finished = 0, summed = 0;
+        for (int part = tid; part < nthreads; part += team) {  // one part per thread normally
+          const std::uint32_t p0 = own[part], p1 = own[part + 1];
+          std::fill(acc_f + p0, acc_f + p1, Vec3{});
+          std::fill(acc_c + p0, acc_c + p1, Vec3{});
+          const std::size_t k0 = start[p0], k1 = start[p1];
+          const Sink sink{acc_f, acc_c, p1, is_shared};
+          if (!e.bridge_) {
+            touched += dry_block<Acc::kOwner>(view, e, k0, k1, hist_dt, sink);
+          } else {
+            for (std::size_t k = k0; k < k1; ++k) {
+              Vec3 f, c;
+              if (!pair<true>(view, e, k, hist_dt, f, c)) continue;
+              ++touched;
+              const std::uint32_t i = view.pi[k], j = view.pj[k];
+              acc_f[i] += f;
+              acc_c[i] += c;
+              if (j < p1) {
+                acc_f[j] -= f;
+                acc_c[j] += c;
+              }
+            }
+          }
+          listed += k1 - k0;
+          if (prof.on) {
+            prof.add_work(PhaseProfile::kPairs, pt, w0);
+            w0 = PhaseProfile::thread_cpu();
+          }
+          for (std::uint32_t i = p0; i < p1; ++i)
+            if (!is_shared[i]) {
+              finish(i, acc_f[i], acc_c[i]);
+              ++finished;
+            }
+          if (prof.on) {
+            prof.add_work(PhaseProfile::kFinish, pt, w0);
+            w0 = PhaseProfile::thread_cpu();
           }
         }
+#pragma omp barrier
 #pragma omp master
         {
           e.timers_.pair_forces += seconds_since(t0);
           t0 = Clock::now();
         }
+        if (prof.on) w0 = PhaseProfile::thread_cpu();
+        // Every slot is final now, so any thread may finish any shared particle: the shared
+        // particles of all parts are split evenly (the part above the first holds most of them).
+        const std::size_t ns = sh_start[nthreads];
+#pragma omp for schedule(static) nowait
+        for (std::size_t q = 0; q < ns; ++q) {
+          const std::uint32_t i = shared[q];
+          Vec3 F, c;
+          for (std::uint32_t r = jstart[i]; r < jstart[i + 1]; ++r) {
+            const std::uint32_t k = jpairs[r];
+            F -= pf[k];
+            c += pc[k];
+          }
+          for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+            F += pf[k];
+            c += pc[k];
+          }
+          summed += jstart[i + 1] - jstart[i] + start[i + 1] - start[i];
+          ++finished;
+          finish(i, F, c);
+        }
+        if (prof.on) {
+          prof.add_work(PhaseProfile::kSum, pt, w0);
+          prof.pairs[pt] += static_cast<long>(listed);
+          prof.touching[pt] += static_cast<long>(touched);
+          prof.slots[pt] += static_cast<long>(summed);
+          prof.particles[pt] += static_cast<long>(finished);
+        }
+      }
+    } else {
+      // One parallel region: pair terms into per-pair slots, a barrier, then each particle sums
+      // its slots in a fixed order (pairs where it is second, ascending partner, then first).
+      // A slot of a pair that does not interact holds zeros, so every slot can be summed.
+      PhaseProfile& prof = e.prof_;
+      if (prof.on) {
+        ++prof.regions;
+        prof.barriers += 2;
+      }
+#pragma omp parallel num_threads(nthreads)
+      {
+        const int tid = PhaseProfile::thread_id() % PhaseProfile::kMaxThreads;
+        double w0 = prof.on ? PhaseProfile::thread_cpu() : 0.0;
+        std::size_t listed = 0, touched = 0;
+        if (!e.bridge_) {
+          const std::size_t nb = (np + kBlock - 1) / kBlock;
+#pragma omp for schedule(static) nowait
+          for (std::size_t b = 0; b < nb; ++b) {
+            const std::size_t k0 = b * kBlock, k1 = std::min(np, (b + 1) * kBlock);
+            touched += dry_block<Acc::kSlots>(view, e, k0, k1, hist_dt, Sink{});
+            listed += k1 - k0;
+          }
+        } else {
+#pragma omp for schedule(static) nowait
+          for (std::size_t k = 0; k < np; ++k) {
+            Vec3 f, c;
+            touched += pair<true>(view, e, k, hist_dt, f, c);
+            ++listed;
+          }
+        }
+        if (prof.on) {
+          prof.add_work(PhaseProfile::kPairs, tid, w0);
+          prof.pairs[tid] += static_cast<long>(listed);
+          prof.touching[tid] += static_cast<long>(touched);
+        }
+#pragma omp barrier
+#pragma omp master
+        {
+          e.timers_.pair_forces += seconds_since(t0);
+          t0 = Clock::now();
+        }
+        if (prof.on) w0 = PhaseProfile::thread_cpu();
+        std::size_t summed = 0, finished = 0;
         const Vec3* pf = e.pair_f_.data();
         const Vec3* pc = e.pair_c_.data();
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (std::size_t i = 0; i < n; ++i) {
           Vec3 F, c;
           for (std::uint32_t q = e.nl_.jstart[i]; q < e.nl_.jstart[i + 1]; ++q) {
@@ -215,16 +364,25 @@ class PairKernel final : public ForceKernel {
             F += pf[k];
             c += pc[k];
           }
+          summed += e.nl_.jstart[i + 1] - e.nl_.jstart[i] + e.nl_.start[i + 1] - e.nl_.start[i];
+          ++finished;
           finish(i, F, c);
+        }
+        if (prof.on) {
+          prof.add_work(PhaseProfile::kSum, tid, w0);
+          prof.slots[tid] += static_cast<long>(summed);
+          prof.particles[tid] += static_cast<long>(finished);
         }
       }
     }
+    const double s0 = e.prof_.on ? PhaseProfile::thread_cpu() : 0.0;
     for (std::size_t gi = 0; gi < e.groups_.size(); ++gi) {  // wall forces, and driven bodies
       MotionGroup& G = e.groups_[gi];
       Vec3 sum = G.driven ? G.applied_force : Vec3{};
       for (int p : e.group_members_[gi]) sum += e.f_[p];
       G.force = sum;
     }
+    if (e.prof_.on) e.prof_.serial[PhaseProfile::kForceSerial] += PhaseProfile::thread_cpu() - s0;
     e.timers_.reduce += seconds_since(t0);
   }
 
@@ -256,6 +414,18 @@ class PairKernel final : public ForceKernel {
 
   static constexpr std::size_t kBlock = 256;
 
+  // What the pair loop does with a pair's force besides storing pf (and, but for kSerial, pc):
+  // kSlots nothing (every particle is summed from the slots later); kSerial accumulate both
+  // bodies into acc (one thread, pair order); kOwner accumulate i, and j when j < acc.hi (the
+  // owner's range end; a j of a higher range is summed from its slots by its own thread).
+  enum class Acc { kSlots, kSerial, kOwner };
+  struct Sink {
+    Vec3* f = nullptr;
+    Vec3* c = nullptr;
+    std::uint32_t hi = 0;
+    const std::uint8_t* shared = nullptr;  // kOwner: pc is read back only for a shared body
+  };
+
   // A pair that stopped interacting: forget its history, clear its slot.
   static void clear_slot(const kernel_detail::View& v, std::size_t k) {
     v.ft[k] = {};
@@ -271,11 +441,11 @@ class PairKernel final : public ForceKernel {
   // pairs, (3) their forces. Iterations of (1) and (2) are short and independent, so the sqrt and
   // division latencies of consecutive pairs overlap instead of chaining through one long
   // iteration. Every pair does the arithmetic of pair(), in the same order, so the bits are the
-  // same. kSerial: accumulate into acc_f/acc_c in pair order (pf written, pc not); otherwise
-  // write pf and pc.
-  template <bool kSerial>
-  void dry_block(const kernel_detail::View& v, const Engine& e, std::size_t k0, std::size_t k1,
-                 double hist_dt, Vec3* acc_f, Vec3* acc_c) const {
+  // same. kMode: what is done with each force (Acc).
+  template <Acc kMode>
+  std::size_t dry_block(const kernel_detail::View& v, const Engine& e, std::size_t k0, std::size_t k1,
+                        double hist_dt, const Sink& acc) const {
+    std::size_t touched = 0;  // pairs that passed the distance test
     // Plain arrays (Vec3's member initialisers would zero the block at every call).
     std::uint32_t idx[kBlock];
     double dx[kBlock], dy[kBlock], dz[kBlock];  // x_j - x_i in pass 1, the unit normal after pass 2
@@ -301,6 +471,7 @@ class PairKernel final : public ForceKernel {
         // would branch on the touching pattern of the list, which is close to random.
         if ((v.flags[k] != 0) & !touch) clear_slot(v, k);
       }
+      touched += m;
       for (std::size_t q = 0; q < m; ++q) {
         const std::uint32_t k = idx[q];
         const double ri = v.r[v.pi[k]], rj = v.r[v.pj[k]];
@@ -313,7 +484,7 @@ class PairKernel final : public ForceKernel {
         reff[q] = ri * rj / rsum[q];
       }
       if constexpr (std::is_same_v<TL, IncrementalSpring>) {
-        split_forces<kSerial>(v, e, idx, m, dx, dy, dz, alp, reff, hist_dt, acc_f, acc_c);
+        split_forces<kMode>(v, e, idx, m, dx, dy, dz, alp, reff, hist_dt, acc);
         continue;
       }
       for (std::size_t q = 0; q < m; ++q) {
@@ -325,25 +496,32 @@ class PairKernel final : public ForceKernel {
         Vec3 F, Ft;
         dry_contact(*pm, false, {reff[q], alp[q], vn, e.reduced_mass(i, j)}, n, vt, hist_dt, v.ft[k],
                     v.nh[k], flags, F, Ft);
-        store_pair<kSerial>(v, k, n, F, Ft, flags, acc_f, acc_c);
+        store_pair<kMode>(v, k, n, F, Ft, flags, acc);
       }
     }
+    return touched;
   }
 
-  template <bool kSerial>
+  template <Acc kMode>
   static void store_pair(const kernel_detail::View& v, std::uint32_t k, const Vec3& n, const Vec3& F,
-                         const Vec3& Ft, std::uint8_t flags, Vec3* acc_f, Vec3* acc_c) {
+                         const Vec3& Ft, std::uint8_t flags, const Sink& acc) {
     const Vec3 c = cross(n, Ft);
     v.pf[k] = F;
     v.flags[k] = flags;
-    if constexpr (kSerial) {
+    if constexpr (kMode == Acc::kSlots) v.pc[k] = c;
+    if constexpr (kMode != Acc::kSlots) {
       const std::uint32_t i = v.pi[k], j = v.pj[k];
-      acc_f[i] += F;
-      acc_c[i] += c;
-      acc_f[j] -= F;
-      acc_c[j] += c;
-    } else {
-      v.pc[k] = c;
+      // Owner: only a shared particle is summed from the slots (a j of a higher part is shared);
+      // the other pc slots are never read. A pc slot is zeroed at every rebuild and when its pair
+      // stops interacting, so a slot that is read holds this pass's value or zero.
+      if constexpr (kMode == Acc::kOwner)
+        if (acc.shared[i] | acc.shared[j]) v.pc[k] = c;
+      acc.f[i] += F;
+      acc.c[i] += c;
+      if (kMode == Acc::kSerial || j < acc.hi) {  // owner: j of a higher range has its slot only
+        acc.f[j] -= F;
+        acc.c[j] += c;
+      }
     }
   }
 
@@ -352,11 +530,10 @@ class PairKernel final : public ForceKernel {
   // advanced; (3b) the Coulomb cap and the stores. The cap's sqrt and division then overlap
   // across pairs instead of extending one long chain per pair. The arithmetic is that of
   // dry_contact(), in the same order, so the bits are the same.
-  template <bool kSerial>
+  template <Acc kMode>
   void split_forces(const kernel_detail::View& v, const Engine& e, const std::uint32_t* idx,
                     std::size_t m, const double* nx, const double* ny, const double* nz,
-                    const double* alp, const double* reff, double hist_dt, Vec3* acc_f,
-                    Vec3* acc_c) const {
+                    const double* alp, const double* reff, double hist_dt, const Sink& acc) const {
     double sx[kBlock], sy[kBlock], sz[kBlock], fn[kBlock], eta[kBlock];
     double tx[kBlock], ty[kBlock], tz[kBlock];
     const PairMaterial* pms[kBlock];
@@ -404,7 +581,7 @@ class PairKernel final : public ForceKernel {
         v.nh[k] = {};
         flags &= ~ContactHistory::kTouching;
       }
-      store_pair<kSerial>(v, k, n, F, Ft, flags, acc_f, acc_c);
+      store_pair<kMode>(v, k, n, F, Ft, flags, acc);
     }
   }
 

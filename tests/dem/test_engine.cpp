@@ -116,18 +116,21 @@ TEST(Conservation, ElasticFrictionlessGas) {
 namespace {
 // Frictional, plastic, wet, polydisperse spheres falling onto a plane in a box periodic in x and
 // y: exercises every force path (Thornton, Walton-Braun, bridges, walls, rebuilds).
-std::unique_ptr<Engine> settling_bed(int threads_unused = 0) {
-  (void)threads_unused;
+// wet = false: the same bed dry (no bridge law); owner: EngineConfig::owner_computes.
+std::unique_ptr<Engine> settling_bed(bool wet = true, bool owner = true) {
   Material m = soft(0.4);
   m.E = 5.0e6;
   m.yield_stress = 2.0e5;
-  m.wet = true;
+  m.wet = wet;
   EngineConfig cfg;
   cfg.gravity = {0.3, 0.0, -9.81};
   cfg.normal_law = "thornton";
-  cfg.bridge_law = "mikami";
-  cfg.bridge_params.set("viscosity", 1e-3);
+  if (wet) {
+    cfg.bridge_law = "mikami";
+    cfg.bridge_params.set("viscosity", 1e-3);
+  }
   cfg.v_char = 1.0;
+  cfg.owner_computes = owner;
   auto e = gas(10, 0.2, 1e-3, m, cfg, 7, true, 0.15);
   Wall floor;
   floor.point = {0, 0, 0.0};
@@ -159,6 +162,40 @@ TEST(Determinism, BitIdenticalAcrossThreadCounts) {
     ASSERT_TRUE(v[0][i] == v[1][i]) << i;
     ASSERT_TRUE(w[0][i] == w[1][i]) << i;
   }
+}
+
+// The threaded force pass in both forms (owner computes, the default, and the slot pass) with 2
+// and 3 threads gives the one-thread bits, dry (the blocked pair loop, the incremental spring
+// split at the Coulomb cap) and wet (the per-pair loop with bridges). 3 threads make uneven
+// particle ranges and shared particles at two range boundaries.
+TEST(Determinism, ForcePassesAndThreadCountsGiveTheOneThreadBits) {
+  const int saved = omp_get_max_threads();
+  for (bool wet : {false, true}) {
+    std::vector<Vec3> x0, v0, w0;
+    for (int threads : {1, 2, 3})
+      for (bool owner : {true, false}) {
+        if (threads == 1 && !owner) continue;
+        omp_set_num_threads(threads);
+        auto e = settling_bed(wet, owner);
+        e->initialize();
+        e->run(600);
+        EXPECT_GT(e->contact_count(), 50u);
+        EXPECT_EQ(e->threads(), threads);
+        if (threads == 1) {
+          x0 = e->positions();
+          v0 = e->velocities();
+          w0 = e->angular_velocities();
+          continue;
+        }
+        bool same = true;
+        for (std::size_t i = 0; i < x0.size() && same; ++i)
+          same = x0[i] == e->positions()[i] && v0[i] == e->velocities()[i] &&
+                 w0[i] == e->angular_velocities()[i];
+        EXPECT_TRUE(same) << (wet ? "wet" : "dry") << ", " << threads << " threads, "
+                          << (owner ? "owner" : "slots") << " pass";
+      }
+  }
+  omp_set_num_threads(saved);
 }
 
 // Run to 2N straight, or to N, checkpoint to HDF5, rebuild the case, restore and run N more: the

@@ -202,6 +202,24 @@ Timing timed_run(Engine& eng, long steps, const SceneContext& ctx) {
   return tm;
 }
 
+// The per-phase work of the timed run (SEGFLOW_DEM_PROFILE set; validation/dem/bench_phases.sh).
+nlohmann::json profile_json(const PhaseProfile& p) {
+  nlohmann::json j;
+  j["steps"] = p.steps;
+  j["rebuilds"] = p.rebuilds;
+  j["regions"] = p.regions;
+  j["barriers"] = p.barriers;
+  for (int s = 0; s < PhaseProfile::kSerials; ++s) j["serial_cpu"][PhaseProfile::kSerialNames[s]] = p.serial[s];
+  for (int l = 0; l < PhaseProfile::kLoops; ++l)
+    j["work_cpu"][PhaseProfile::kLoopNames[l]] = p.work[l];
+  j["pairs"] = p.pairs;
+  j["touching"] = p.touching;
+  j["slots"] = p.slots;
+  j["particles"] = p.particles;
+  j["units"] = "CPU s of each thread over the timed run; counts summed over its force passes";
+  return j;
+}
+
 nlohmann::json summary(const Box& b, const Timing& tm, long steps, long prep_steps) {
   const Engine& eng = *b.eng;
   const int n = b.n;
@@ -229,6 +247,7 @@ nlohmann::json summary(const Box& b, const Timing& tm, long steps, long prep_ste
   j["particle_steps_per_cpu_s"] = static_cast<double>(eng.size()) * steps / tm.cpu;
   j["units"] = {{"wall_time", "s"}, {"dt", "s"}, {"skin", "m"}, {"particle_steps_per_s", "1/s"}};
   j["warnings"] = b.warnings;
+  if (eng.profile().on) j["profile"] = profile_json(eng.profile());
   return j;
 }
 
