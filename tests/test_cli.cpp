@@ -173,3 +173,39 @@ TEST_F(Cli, CheckValidatesContinuumAndDemCases) {
   EXPECT_NE(bad.output.find("[tumbler]"), std::string::npos) << bad.output;
   EXPECT_EQ(run_segflow("check tumbler_dem --model rheology", dir_).status, 2);
 }
+
+TEST_F(Cli, UnsettledTSteadyIsReportedAsALowerBoundInEveryOutput) {
+  // Thesis set at density ratio 5: IS(t) on the t_steady grid keeps a ripple about as large as the
+  // 1 % band (validation/tumbler/NOTES.md, session 9), so t_steady is only bounded below. The bound
+  // reaches the JSON, the HDF5 and the printed summary; the steady IS itself is exact.
+  const std::string sets = "--case tumbler --set closure.parameter_set=thesis --set species1.rho=1580";
+  const CliResult r = run_segflow(sets + " --out b.h5 --json", dir_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  ASSERT_TRUE(j["newton"]["converged"].get<bool>());
+  ASSERT_TRUE(j["t_steady"].is_null()) << j["t_steady"];
+  ASSERT_TRUE(j.contains("t_steady_lower_bound"));
+  const double bound = j["t_steady_lower_bound"].get<double>();
+  EXPECT_GT(bound, 10.0);  // several revolutions (T = 5 s) were integrated before giving up
+  bool warned = false;
+  for (const auto& w : j["warnings"]) warned |= w.get<std::string>().find("a lower bound") != std::string::npos;
+  EXPECT_TRUE(warned);
+  const hid_t f = H5Fopen((dir_ / "b.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  double h5_bound = 0.0;
+  const hid_t a = H5Aopen(f, "t_steady_lower_bound_s", H5P_DEFAULT);
+  ASSERT_GE(a, 0);
+  H5Aread(a, H5T_NATIVE_DOUBLE, &h5_bound);
+  H5Aclose(a);
+  H5Fclose(f);
+  EXPECT_EQ(h5_bound, bound);
+  const CliResult t = run_segflow(sets + " --out b2.h5 --no-plots --quiet", dir_);
+  ASSERT_EQ(t.status, 0) << t.output;
+  EXPECT_NE(t.output.find("IS within 1 %        not by t = "), std::string::npos) << t.output;
+  // The default drum settles: no bound is written.
+  const CliResult m = run_segflow("--case tumbler --out m.h5 --json", dir_);
+  ASSERT_EQ(m.status, 0) << m.output;
+  const auto jm = nlohmann::json::parse(m.output);
+  EXPECT_FALSE(jm["t_steady"].is_null());
+  EXPECT_FALSE(jm.contains("t_steady_lower_bound"));
+}

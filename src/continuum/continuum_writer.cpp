@@ -69,6 +69,7 @@ nlohmann::json continuum_summary_json(const LoadedCase& L, const ContinuumResult
   j["steady_window_s"] = {r.plateau.t_start, r.plateau.t_end};
   j["t_steady"] = r.steady_reached && r.t_steady >= 0.0 ? nlohmann::json(r.t_steady) : nlohmann::json(nullptr);
   if (r.t_steady_resolution > 0) j["t_steady_grid"] = r.t_steady_resolution;
+  if (std::isfinite(r.t_steady_bound)) j["t_steady_lower_bound"] = r.t_steady_bound;
   if (!r.grids.empty()) j["discretisation"] = discretisation_json(r);
   j["steady_reached"] = r.steady_reached;
   j["t_final"] = r.t_final;
@@ -127,6 +128,7 @@ void write_continuum_h5(const std::string& path, const LoadedCase& L, const Cont
   f.attr("/", "steady_window_end_s", r.plateau.t_end);
   f.attr("/", "t_steady_s", r.steady_reached ? r.t_steady : -1.0);
   if (r.t_steady_resolution > 0) f.attr("/", "t_steady_grid", static_cast<long>(r.t_steady_resolution));
+  if (std::isfinite(r.t_steady_bound)) f.attr("/", "t_steady_lower_bound_s", r.t_steady_bound);
   if (!r.grids.empty()) {
     f.attr("/", "IS_error_estimate", r.IS_error);
     f.attr("/", "IS_error_bracket_low", r.IS_error_low);
@@ -198,6 +200,9 @@ std::string continuum_summary_text(const LoadedCase& L, const ContinuumResult& r
          << r.t_steady_resolution << ", checked to t = " << r.t_final << " s)\n";
     else if (r.t_steady >= 0.0)
       os << "  IS within 1 %        from t = " << r.t_steady << " s on (time integration checked to t = " << r.t_final << " s)\n";
+    else if (std::isfinite(r.t_steady_bound))
+      os << "  IS within 1 %        not by t = " << r.t_steady_bound << " s: t_steady > " << r.t_steady_bound
+         << " s (a lower bound)\n";
     else os << "  IS within 1 %        not yet by the end of the warm-up (t = " << r.t_final << " s)\n";
   } else if (r.steady_reached) {
     os << "  steady state at      t = " << r.t_steady << " s\n";

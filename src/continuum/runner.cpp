@@ -358,13 +358,14 @@ void ContinuumRun::accept_steady(const std::vector<double>& c, double t_warm, co
   r_.t_steady = opt_.t_steady ? settling_time(r_.t, r_.IS, I.IS) : NAN;
   const double band = kSettleFraction * std::abs(I.IS);
   double d_prev = NAN, projected = NAN;
-  bool hopeless = false;
+  bool hopeless = false, touched = false;  // touched: IS(t) was in the band at some chunk's end
   const double hold = kSettleHold * t_warm;
   auto confirmed = [&] { return r_.t_steady >= 0.0 && cv_.time() >= r_.t_steady + hold * (1 - 1e-12); };
   for (int chunk = 1; opt_.t_steady && !confirmed() && chunk < kSettleBudget && cv_.time() < horizon_; ++chunk) {
     const double t0 = cv_.time();
     integrate(std::min(horizon_, r_.t_steady >= 0.0 ? r_.t_steady + hold : t0 + t_warm), false, 0.9, 0.9);
     r_.t_steady = settling_time(r_.t, r_.IS, I.IS);
+    touched = touched || r_.t_steady >= 0.0;
     // Still outside the band: project the approach of the chunk-mean distance |IS - IS_steady|
     // geometrically; stop when it does not approach or would need more than the budget left.
     // Only whole chunks are compared (a shorter one after IS left the band again is mostly ripple).
@@ -383,10 +384,12 @@ void ContinuumRun::accept_steady(const std::vector<double>& c, double t_warm, co
     std::ostringstream w;
     w << "IS(t) was not within 1 % of the steady IS by t = " << cv_.time()
       << " s of time integration: t_steady > " << cv_.time() << " s (a lower bound; ";
-    if (std::isfinite(projected))
+    if (std::isfinite(projected) && projected > cv_.time())
       w << "the approach of the last revolutions projects about " << projected << " s";
     else if (hopeless)
       w << "IS(t) was not approaching the steady IS over the last revolution";
+    else if (touched)
+      w << "IS(t) entered the band but left it again within " << hold << " s: a ripple about as large as the band";
     else
       w << "the integration budget was spent";
     w << "); the steady IS is exact";
