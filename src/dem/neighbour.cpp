@@ -120,10 +120,7 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
   const auto& nb_cells = nb_cells_;
 
   const int nthreads = n >= kParallelMin ? std::max(1, threads) : 1;
-  if (static_cast<int>(tpi_.size()) < nthreads) {
-    tpi_.resize(nthreads);
-    tpj_.resize(nthreads);
-  }
+  if (static_cast<int>(tp_.size()) < nthreads) tp_.resize(nthreads);
   if (prof) {
     prof->serial[PhaseProfile::kBuildSerial] += PhaseProfile::thread_cpu() - c0;
     if (nthreads > 1) {
@@ -140,8 +137,8 @@ void NeighbourList::build(const Domain& dom, const std::vector<Vec3>& x,
 #ifdef _OPENMP
     tid = omp_get_thread_num();
 #endif
-    auto& lo = tpi_[tid];
-    auto& hi = tpj_[tid];
+    auto& lo = tp_[tid].lo;
+    auto& hi = tp_[tid].hi;
     lo.clear();
     hi.clear();
     auto test = [&](std::uint32_t s, std::uint32_t t) {
@@ -185,16 +182,16 @@ void NeighbourList::sort_pairs(std::size_t n, int nthreads, PhaseProfile* prof) 
   start.assign(n + 1, 0);
   std::size_t total = 0;
   for (int t = 0; t < nthreads; ++t) {
-    for (auto i : tpi_[t]) ++start[i + 1];
-    total += tpi_[t].size();
+    for (auto i : tp_[t].lo) ++start[i + 1];
+    total += tp_[t].lo.size();
   }
   for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
   pi.resize(total);
   pj.resize(total);
   fill_.assign(start.begin(), start.end() - 1);
   for (int t = 0; t < nthreads; ++t) {
-    const auto& lo = tpi_[t];
-    const auto& hi = tpj_[t];
+    const auto& lo = tp_[t].lo;
+    const auto& hi = tp_[t].hi;
     for (std::size_t k = 0; k < lo.size(); ++k) pj[fill_[lo[k]]++] = hi[k];
   }
   if (prof) {

@@ -64,8 +64,14 @@ struct NeighbourList {
   };
   std::vector<Packed> packed_;
   std::vector<std::int32_t> packed_body_;
-  std::vector<std::vector<std::uint32_t>> tpi_, tpj_;  // scanned pairs (lower, higher index) per thread
-  void sort_pairs(std::size_t n, int nthreads, PhaseProfile* prof);  // pi, pj, start from tpi_/tpj_
+  // Scanned pairs (lower, higher index) of one thread. A cache line each: the two threads'
+  // push_backs write their vectors' end pointers, which shared one line when the vectors were
+  // adjacent (false sharing; the scan's CPU at two threads was 1.6x one thread's).
+  struct alignas(64) ThreadPairs {
+    std::vector<std::uint32_t> lo, hi;
+  };
+  std::vector<ThreadPairs> tp_;
+  void sort_pairs(std::size_t n, int nthreads, PhaseProfile* prof);  // pi, pj, start from tp_
 };
 
 }  // namespace segflow::dem
