@@ -31,12 +31,16 @@ import glob
 import json
 import math
 import os
+import sys
 import re
 import subprocess
 import tempfile
 import tomllib
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from h5dataset import dataset  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CDIR = os.path.join(HERE, "concentration")
@@ -46,15 +50,6 @@ RHO_B = 1300.0   # bulk density
 LX, LZ = 6.0 * D, 5.0 * D   # run_concentration.sh
 MARGIN = 3.0 * D
 G = 9.81
-
-
-def dataset(path, name):
-    with tempfile.TemporaryDirectory() as tmp:
-        out = os.path.join(tmp, "d.txt")
-        subprocess.run(["h5dump", "-y", "-w", "0", "-m", "%.12g", "-o", out, "-d", name, path], check=True,
-                       stdout=subprocess.DEVNULL)
-        text = open(out).read()
-    return np.array([float(v) for v in text.replace("\n", ",").split(",") if v.strip()])
 
 
 def reduce_run(h5, window, blocks):

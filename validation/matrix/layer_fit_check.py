@@ -26,18 +26,10 @@ dem_seed3: same case, different tumbler.seed; dem_dt0* are other time steps, lef
 """
 import glob, json, math, os, re, statistics
 
+from layer_kinematics import chord  # half chord L and axis height h of the drum section at a fill
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 R, D = 0.030, 0.003
-
-
-def chord(fill):
-    lo, hi = 0.0, 2 * math.pi
-    for _ in range(200):
-        m = 0.5 * (lo + hi)
-        if (m - math.sin(m)) / (2 * math.pi) < fill: lo = m
-        else: hi = m
-    th = 0.5 * (lo + hi)
-    return R * math.sin(th / 2), R * math.cos(th / 2)
 
 
 def main():

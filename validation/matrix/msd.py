@@ -22,22 +22,17 @@ import glob
 import json
 import math
 import os
+import sys
 import subprocess
 import tempfile
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from h5dataset import dataset  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 XFRAC, VREL, NBLOCK = 0.5, 0.1, 4
-
-
-def dataset(path, name):
-    with tempfile.TemporaryDirectory() as tmp:
-        out = os.path.join(tmp, "d.txt")
-        subprocess.run(["h5dump", "-y", "-w", "0", "-m", "%.12g", "-o", out, "-d", name, path], check=True,
-                       stdout=subprocess.DEVNULL)
-        text = open(out).read()
-    return np.array([float(v) for v in text.replace("\n", ",").split(",") if v.strip()])
 
 
 def time_attr(path):
