@@ -62,6 +62,17 @@ double sxx_of(double from, double to) {
   return s;
 }
 
+// An "ok" fit over `bins` bins: the rate within 4 least-squares SE of the fitted bins, the depth
+// within one bin plus the noise term. Returns that SE.
+double expect_fit_recovers(const Layer& L, double gd, double delta, double sigma, int bins) {
+  EXPECT_EQ(L.status, "ok");
+  EXPECT_EQ(L.fit_bins, bins);
+  const double se = sigma / std::sqrt(sxx_of(L.fit_from, L.fit_to));
+  EXPECT_NEAR(L.gd, gd, 4 * se);
+  EXPECT_NEAR(L.delta, delta, kBin + 4 * std::sqrt(2.0) * sigma / gd);
+  return se;
+}
+
 }  // namespace
 
 // A layer of 3.3 d (the matrix's fill-0.5 points). The bed's slope (2 1/s) differs from the
@@ -71,11 +82,7 @@ double sxx_of(double from, double to) {
 TEST(TumblerLayerFit, ThickLayerRecoversDepthAndShearRate) {
   const double gd = 15.0, delta = 3.3 * kD, sigma = 2e-3;
   const Layer L = flowing_layer(record(gd, delta, 2.0, sigma), kD);
-  EXPECT_EQ(L.status, "ok");
-  EXPECT_EQ(L.fit_bins, 5);
-  const double se = sigma / std::sqrt(sxx_of(L.fit_from, L.fit_to));
-  EXPECT_NEAR(L.gd, gd, 4 * se);
-  EXPECT_NEAR(L.delta, delta, kBin + 4 * std::sqrt(2.0) * sigma / gd);
+  const double se = expect_fit_recovers(L, gd, delta, sigma, 5);
   ASSERT_TRUE(std::isfinite(L.gd_se));
   EXPECT_GT(L.gd_se, 0.0);
   // The fitted SE estimates sigma / sqrt(Sxx) from 3 dof (this fixed draw): within a factor 3 of it.
@@ -88,11 +95,7 @@ TEST(TumblerLayerFit, ThickLayerRecoversDepthAndShearRate) {
 TEST(TumblerLayerFit, LayerAtTheResolutionLimit) {
   const double gd = 13.0, delta = 6.63e-3, sigma = 2e-3;
   const Layer L = flowing_layer(record(gd, delta, 2.0, sigma), kD);
-  EXPECT_EQ(L.status, "ok");
-  EXPECT_EQ(L.fit_bins, 3);
-  const double se = sigma / std::sqrt(sxx_of(L.fit_from, L.fit_to));
-  EXPECT_NEAR(L.gd, gd, 4 * se);
-  EXPECT_NEAR(L.delta, delta, kBin + 4 * std::sqrt(2.0) * sigma / gd);
+  expect_fit_recovers(L, gd, delta, sigma, 3);
 }
 
 // 1.6 d: the window [0.32, 1.28] d holds 2 centres; widened to the 3 bins wholly above the base
